@@ -1,0 +1,21 @@
+# Planner settings (ROS 2 params file). Field names = nl2ltl_ros.planning.PlannerConfig.
+# start: omit for the world's default start, or give [x, y, z] / a full 12D state
+# (ROS 2 params files cannot hold an empty list).
+planner_node:
+  ros__parameters:
+    world: drone
+    horizon: 40
+    dt: 0.5
+    solver: highs
+    time_limit: 10.0
+    # start: [6.0, 4.0, 1.0]
+    max_velocity: 2.0
+    max_acceleration: 3.0
+    max_attitude: 0.5
+    max_attitude_rate: 2.0
+    max_attitude_accel: 6.0
+    margin: 0.02
+    mip_gap: 0.05
+    threads: 1
+    dense_samples: 10
+    segment_constraints: true

@@ -1,0 +1,101 @@
+"""Planner settings: one dataclass, filled from YAML (ROS params file) or CLI.
+
+The field names are the ROS parameter names of ``config/planner.yaml``
+(``planner_node: ros__parameters: {...}``), so a node can copy its parameters
+straight into :class:`PlannerConfig` with :meth:`PlannerConfig.from_dict`.
+ROS parameters cannot be ``None``; an empty ``start`` list means "the world's
+default start".
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping, Optional, Sequence, Union
+
+SOLVERS = ("highs", "cbc", "gurobi")
+
+
+@dataclass
+class PlannerConfig:
+    """Settings of :class:`~nl2ltl_ros.planning.planner.Planner`.
+
+    Horizon and time: ``horizon`` = T steps of ``dt`` seconds (plan duration
+    ``T·dt``).  Limits are per axis (box bounds, ∞-norm): ``max_velocity`` [m/s],
+    ``max_acceleration`` [m/s²] on the position channels; ``max_attitude``
+    [rad], ``max_attitude_rate`` [rad/s], ``max_attitude_accel`` [rad/s²] on
+    the three attitude angles.  ``margin`` [m]: a knot counts as inside
+    (outside) a region only ``margin`` away from its boundary, so small solver
+    tolerances never flip an AP.  ``dense_samples``: samples per step used by
+    the verifier between knots.  ``time_limit`` [s] bounds the whole call
+    (model building included); ``mip_gap`` is the relative optimality gap.
+    """
+
+    world: str = "drone"
+    horizon: int = 40
+    dt: float = 0.5
+    solver: str = "highs"
+    time_limit: float = 10.0
+    start: Sequence[float] = field(default_factory=list)
+    max_velocity: float = 2.0
+    max_acceleration: float = 3.0
+    max_attitude: float = 0.5
+    max_attitude_rate: float = 2.0
+    max_attitude_accel: float = 6.0
+    margin: float = 0.02
+    mip_gap: float = 0.05
+    threads: int = 1
+    dense_samples: int = 10
+    segment_constraints: bool = True
+
+    def __post_init__(self) -> None:
+        self.start = [float(v) for v in (self.start or [])]
+        problems = self.problems()
+        if problems:
+            raise ValueError("invalid planner config: " + "; ".join(problems))
+
+    def problems(self) -> list[str]:
+        out = []
+        if int(self.horizon) != self.horizon or self.horizon < 1:
+            out.append(f"horizon must be a positive integer, got {self.horizon!r}")
+        for name in ("dt", "time_limit", "max_velocity", "max_acceleration", "max_attitude",
+                     "max_attitude_rate", "max_attitude_accel"):
+            if not float(getattr(self, name)) > 0:
+                out.append(f"{name} must be > 0, got {getattr(self, name)!r}")
+        if self.margin < 0 or self.mip_gap < 0:
+            out.append("margin and mip_gap must be >= 0")
+        if self.solver not in SOLVERS:
+            out.append(f"solver must be one of {', '.join(SOLVERS)}, got {self.solver!r}")
+        if self.start and len(self.start) not in (3, 12):
+            out.append(f"start must hold 3 (position) or 12 (state) numbers, got {len(self.start)}")
+        if self.dense_samples < 1:
+            out.append("dense_samples must be >= 1")
+        return out
+
+    def replace(self, **changes: Any) -> "PlannerConfig":
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        d = dataclasses.asdict(self)
+        d["start"] = list(self.start)
+        return d
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> "PlannerConfig":
+        """Build from a mapping; unknown keys are an error (typos must not pass)."""
+        names = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(d) - names)
+        if unknown:
+            raise ValueError(f"unknown planner setting(s): {', '.join(unknown)}")
+        return cls(**dict(d))
+
+    @classmethod
+    def from_yaml(cls, path: Union[str, Path], node: Optional[str] = "planner_node") -> "PlannerConfig":
+        """Read a ROS params file (``node: ros__parameters: {...}``) or a flat mapping."""
+        import yaml
+
+        data = yaml.safe_load(Path(path).read_text()) or {}
+        if node and node in data:
+            data = data[node].get("ros__parameters", {})
+        return cls.from_dict(data)
