@@ -1,0 +1,164 @@
+"""A client for the two nodes: publish commands, collect the answers by id.
+
+``CommandClient`` is a plain Node; some executor must spin it (``Session`` in
+:mod:`.bringup` does, so does ``nl2ltl-ros send``).  Answers are matched by
+``id``: the ``ltl`` message, then the ``plan_status`` message, whose
+``path_stamp`` names the ``plan`` Path published just before it.
+"""
+
+from __future__ import annotations
+
+import collections
+import json
+import threading
+import time
+from dataclasses import dataclass, field
+from typing import Optional, Union
+
+from nav_msgs.msg import Path
+from rclpy.node import Node
+from std_msgs.msg import String
+
+from . import messages as m
+from .convert import from_time
+from .qos import command_qos, result_reader_qos
+
+PLAN_DONE = ("optimal", "feasible", "infeasible", "timeout", "error")
+
+
+@dataclass
+class Answer:
+    id: str
+    translation: Optional[dict] = None
+    status: Optional[dict] = None
+    path: Optional[Path] = None
+    sent_at: float = 0.0
+    translated_at: float = 0.0
+    planned_at: float = 0.0
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def needs_plan(self) -> bool:
+        return self.translation is not None and self.translation.get("status") == "ok"
+
+    def done(self, plan: bool = True) -> bool:
+        if self.translation is None:
+            return False
+        return not plan or not self.needs_plan or self.status is not None
+
+
+class CommandClient(Node):
+    def __init__(self, *, node_name: str = "nl2ltl_client", context=None, keep_paths: int = 256) -> None:
+        super().__init__(node_name, context=context)
+        self._cv = threading.Condition()
+        self.answers: dict[str, Answer] = {}
+        self.unmatched: list[dict] = []
+        self._paths: collections.OrderedDict = collections.OrderedDict()
+        self._keep_paths = keep_paths
+        self._pub = self.create_publisher(String, "command", command_qos())
+        self.create_subscription(String, "ltl", self._on_ltl, result_reader_qos())
+        self.create_subscription(String, "plan_status", self._on_status, result_reader_qos())
+        self.create_subscription(Path, "plan", self._on_path, result_reader_qos(depth=16))
+
+    # --- sending --------------------------------------------------------------------------------
+    def wait_for_nodes(self, timeout: float = 10.0, planner: bool = True) -> bool:
+        """Until a translator listens on ``command`` (and a planner publishes ``plan_status``)."""
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            ok = self._pub.get_subscription_count() > 0
+            if planner:
+                ok = ok and self.count_publishers("plan_status") > 0
+            if ok:
+                return True
+            time.sleep(0.05)
+        return False
+
+    def send(self, text: str, ident: Optional[str] = None) -> str:
+        ident = ident or m.new_id("client")
+        with self._cv:
+            self.answers[ident] = Answer(ident, sent_at=time.monotonic())
+        self._pub.publish(String(data=json.dumps({"id": ident, "command": text})))
+        return ident
+
+    def send_raw(self, data: Union[str, bytes]) -> None:
+        """Publish text as is, or ``bytes`` as the serialized String's payload (non-UTF-8 tests)."""
+        if isinstance(data, bytes):
+            self._pub.publish(m.encode_string_cdr(data))
+        else:
+            self._pub.publish(String(data=data))
+
+    # --- receiving -----------------------------------------------------------------------------
+    def _entry(self, payload: dict) -> Optional[Answer]:
+        ident = payload.get("id")
+        if not isinstance(ident, str):
+            return None
+        a = self.answers.get(ident)
+        if a is None:
+            a = self.answers[ident] = Answer(ident)
+        return a
+
+    def _on_ltl(self, msg: String) -> None:
+        try:
+            payload = json.loads(msg.data)
+        except json.JSONDecodeError:
+            return
+        with self._cv:
+            a = self._entry(payload)
+            if a is None:
+                self.unmatched.append(payload)
+            elif a.translation is None:
+                a.translation, a.translated_at = payload, time.monotonic()
+            self._cv.notify_all()
+
+    def _on_status(self, msg: String) -> None:
+        try:
+            payload = json.loads(msg.data)
+        except json.JSONDecodeError:
+            return
+        with self._cv:
+            a = self._entry(payload)
+            if a is None:
+                self.unmatched.append(payload)
+                return
+            a.status, a.planned_at = payload, time.monotonic()
+            stamp = payload.get("path_stamp")
+            if stamp is not None:
+                a.path = self._find_path(stamp)
+            self._cv.notify_all()
+
+    def _on_path(self, msg: Path) -> None:
+        with self._cv:
+            self._paths[round(from_time(msg.header.stamp), 6)] = msg
+            while len(self._paths) > self._keep_paths:
+                self._paths.popitem(last=False)
+            for a in self.answers.values():  # a status that overtook its Path
+                st = a.status
+                if st and st.get("path_stamp") is not None and a.path is None:
+                    a.path = self._find_path(st["path_stamp"])
+            self._cv.notify_all()
+
+    def _find_path(self, stamp: float) -> Optional[Path]:
+        return self._paths.get(round(float(stamp), 6))
+
+    def wait(self, ident: str, timeout: float = 30.0, *, plan: bool = True) -> Answer:
+        """The answer for ``ident`` once complete (or as far as it got by ``timeout``)."""
+        end = time.monotonic() + timeout
+
+        def ready() -> bool:
+            a = self.answers.get(ident)
+            if a is None or not a.done(plan):
+                return False
+            st = a.status
+            return not (plan and st and st.get("path_stamp") is not None and a.path is None)
+
+        with self._cv:
+            while not ready():
+                left = end - time.monotonic()
+                if left <= 0:
+                    break
+                self._cv.wait(min(left, 0.1))
+            return self.answers.setdefault(ident, Answer(ident))
+
+    def wait_all(self, idents, timeout: float, *, plan: bool = True) -> dict[str, Answer]:
+        end = time.monotonic() + timeout
+        return {i: self.wait(i, max(end - time.monotonic(), 0.0), plan=plan) for i in idents}

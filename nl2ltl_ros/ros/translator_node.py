@@ -1,0 +1,194 @@
+"""translator_node: English commands (``command``) → LTL formulas (``ltl``).
+
+Subscribes ``command`` (std_msgs/String: plain text or JSON ``{"id", "command"}``,
+``msg_schemas/command.schema.json``), publishes ``ltl`` (std_msgs/String, JSON
+per ``msg_schemas/translation.schema.json``, latched).  Bad input (empty, too
+long, not UTF-8, malformed JSON, missing fields) is answered at once with
+status ``error`` by the ``io`` callback group; accepted commands wait in a
+bounded queue that the ``work`` group (model inference) drains, so the node
+stays responsive under a MultiThreadedExecutor.  Parameters: see
+``config/translator.yaml``.
+"""
+
+from __future__ import annotations
+
+import collections
+import dataclasses
+import sys
+import threading
+import time
+from dataclasses import dataclass
+from typing import Any, Optional
+
+import rclpy
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.node import Node
+from std_msgs.msg import String
+
+from . import messages as m
+from .params import ConfigError, ParamSpec, declare_config
+from .qos import COMMAND_DEPTH, command_qos, latched_qos
+
+
+@dataclass
+class TranslatorNodeConfig:
+    """The node's own settings; the model's are the translator's ``TranslatorConfig``."""
+
+    model_dir: str = ""  # empty: the demo's embedded model under the user cache dir
+    domain: str = "drone"
+    max_command_chars: int = 2000
+    queue_size: int = COMMAND_DEPTH
+
+    def __post_init__(self) -> None:
+        if self.max_command_chars < 1 or self.queue_size < 1:
+            raise ValueError("max_command_chars and queue_size must be >= 1")
+
+
+NODE_SPECS = {
+    "model_dir": ParamSpec("Folder of the trained translation model; empty = the embedded model "
+                           "that `nl2ltl-ros demo` trains into the user cache dir", read_only=True),
+    "domain": ParamSpec("Task domain (config/domains/<domain>.yaml)", read_only=True),
+    "max_command_chars": ParamSpec("Longer commands are answered with an error", 1, 1_000_000),
+    "queue_size": ParamSpec("Commands waiting for the model; beyond it new ones get an error", 1, 100_000),
+}
+TRANSLATOR_SPECS = {
+    "decoding": ParamSpec("Decoding: trie (grammar- and formula-set-constrained), grammar, free",
+                          choices=("trie", "grammar", "free")),
+    "top_k": ParamSpec("Candidates kept for clarification", 1, 50),
+    "confidence_threshold": ParamSpec("Below it the answer is status clarify", 0.0, 1.0),
+    "beam_size": ParamSpec("Beam width of the decoder", 1, 64),
+}
+
+
+def translator_config_cls() -> type:
+    from ..translation import TranslatorConfig
+
+    return TranslatorConfig
+
+
+def default_model_dir(domain: str) -> str:
+    from ..demo.model import default_model_dir as d
+
+    return str(d(domain))
+
+
+class TranslatorNode(Node):
+    """``TranslatorNode(translator=None, *, context=None, parameter_overrides=None, cli_args=None)``.
+
+    Without ``translator`` the model is loaded from ``model_dir`` (raises the
+    translator's ``ModelLoadError`` when that fails); tests inject a small one.
+    """
+
+    def __init__(self, translator: Any = None, *, node_name: str = "translator_node",
+                 namespace: Optional[str] = None, context=None, parameter_overrides=None,
+                 cli_args=None) -> None:
+        super().__init__(node_name, namespace=namespace, context=context, cli_args=cli_args,
+                         parameter_overrides=parameter_overrides or [])
+        self.settings = declare_config(self, TranslatorNodeConfig, NODE_SPECS)
+        if translator is None:
+            self.translator_config = declare_config(self, translator_config_cls(), TRANSLATOR_SPECS)
+            from ..translation import Translator
+
+            model_dir = self.settings.model_dir or default_model_dir(self.settings.domain)
+            translator = Translator.load(model_dir, self.translator_config)
+        else:
+            self.translator_config = getattr(translator, "config", None)
+        self.translator = translator
+        self.model_name = str(getattr(translator, "name", "") or type(translator).__name__)
+        self._queue: collections.deque = collections.deque()
+        self._lock = threading.Lock()
+        self._pub_lock = threading.Lock()
+        self.counts = collections.Counter()
+        io, self._work_group = MutuallyExclusiveCallbackGroup(), MutuallyExclusiveCallbackGroup()
+        self._pub = self.create_publisher(String, "ltl", latched_qos())
+        self._sub = self.create_subscription(String, "command", self._on_command, command_qos(),
+                                             callback_group=io, raw=True)
+        self._wake = self.create_guard_condition(self._drain, callback_group=self._work_group)
+        self.get_logger().info(f"translating commands with {self.model_name} "
+                               f"(domain {self.settings.domain}); listening on 'command'")
+
+    # --- io group: decode, validate, enqueue --------------------------------------------------
+    def _on_command(self, raw: bytes) -> None:
+        self.counts["received"] += 1
+        try:
+            cmd = m.parse_command(m.decode_string_cdr(raw), max_chars=self.settings.max_command_chars)
+        except m.PayloadError as e:
+            self._reject(e.id, e.text, e.reason)
+            return
+        with self._lock:
+            full = len(self._queue) >= self.settings.queue_size
+            if not full:
+                self._queue.append(cmd)
+        if full:
+            self._reject(cmd.id, cmd.text, f"translator busy: {self.settings.queue_size} commands queued")
+            return
+        self._wake.trigger()
+
+    def _reject(self, ident: str, text: str, reason: str) -> None:
+        self.counts["rejected"] += 1
+        self.get_logger().warning(f"command {ident} rejected: {reason}")
+        self._publish(m.translation_error_payload(ident, text, reason, self.model_name))
+
+    # --- work group: inference --------------------------------------------------------------
+    def _drain(self) -> None:
+        while True:
+            with self._lock:
+                if not self._queue:
+                    return
+                cmd = self._queue.popleft()
+            t0 = time.perf_counter()
+            try:
+                payload = m.translation_payload(cmd.id, cmd.text, self.translator.translate(cmd.text))
+                if not payload["latency_ms"]:
+                    payload["latency_ms"] = (time.perf_counter() - t0) * 1e3
+                m.validate(payload, "translation")
+            except Exception as e:  # noqa: BLE001 - one bad command must not stop the node
+                self.get_logger().error(f"command {cmd.id}: translation failed: {e!r}")
+                payload = m.translation_error_payload(cmd.id, cmd.text, f"translation failed: {e}",
+                                                      self.model_name)
+            self.counts[payload["status"]] += 1
+            self._publish(payload)
+
+    def _publish(self, payload: dict) -> None:
+        with self._pub_lock:
+            self._pub.publish(String(data=m.dump(payload, "translation")))
+        self.counts["answered"] += 1
+
+    def pending(self) -> int:
+        with self._lock:
+            return len(self._queue)
+
+
+def _fail(msg: str) -> int:
+    rclpy.logging.get_logger("translator_node").fatal(msg)
+    print(f"translator_node: {msg}", file=sys.stderr)
+    return 1
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    try:
+        try:
+            node = TranslatorNode()
+        except ConfigError as e:
+            return _fail(f"invalid parameters: {e}")
+        except Exception as e:  # noqa: BLE001 - ModelLoadError and whatever loading raises
+            return _fail(f"cannot load the translation model: {e}")
+        executor = MultiThreadedExecutor(num_threads=2)
+        executor.add_node(node)
+        try:
+            executor.spin()
+        except (KeyboardInterrupt, ExternalShutdownException):
+            pass
+        finally:
+            executor.shutdown()
+            node.destroy_node()
+        return 0
+    finally:
+        if rclpy.ok():
+            rclpy.shutdown()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
