@@ -31,6 +31,7 @@ class ParamSpec:
     max: Optional[float] = None
     choices: tuple = ()
     read_only: bool = False
+    none_as: Any = None  # ROS has no None: a field defaulting to None is declared with this value
 
 
 def _field_default(f: dataclasses.Field, base: Any) -> Any:
@@ -70,6 +71,11 @@ def declare_config(node, cls: type, specs: Mapping[str, ParamSpec], base: Any = 
     for f in dataclasses.fields(cls):
         default = _field_default(f, base)
         spec = specs.get(f.name, ParamSpec(f"{cls.__name__}.{f.name}"))
+        if default is None:
+            if spec.none_as is None:
+                raise ConfigError(f"{cls.__name__}.{f.name} defaults to None; its ParamSpec needs none_as")
+            default = spec.none_as
+        default = getattr(default, "value", default)  # str enums
         desc = _descriptor(f.name, default, spec)
         if isinstance(default, (list, tuple)):
             default = [float(v) for v in default]
@@ -83,9 +89,12 @@ def declare_config(node, cls: type, specs: Mapping[str, ParamSpec], base: Any = 
             v = [float(x) for x in v]
         if spec.choices and v not in spec.choices:
             raise ConfigError(f"parameter {f.name}={v!r} must be one of {', '.join(map(str, spec.choices))}")
-        values[f.name] = v
+        values[f.name] = None if (spec.none_as is not None and v == spec.none_as) else v
     try:
-        return cls(**values)
+        cfg = cls(**values)
+        if hasattr(cfg, "validate"):  # TranslatorConfig validates on request, PlannerConfig on creation
+            cfg.validate()
+        return cfg
     except (TypeError, ValueError) as e:
         raise ConfigError(str(e)) from e
 
@@ -107,6 +116,8 @@ def watch_config(node, cls: type, specs: Mapping[str, ParamSpec], get: Callable[
                 changes[k] = [float(x) for x in v]
         try:
             new = dataclasses.replace(get(), **changes)
+            if hasattr(new, "validate"):
+                new.validate()
         except (TypeError, ValueError) as e:
             return SetParametersResult(successful=False, reason=str(e))
         apply(new)

@@ -13,7 +13,6 @@ stays responsive under a MultiThreadedExecutor.  Parameters: see
 from __future__ import annotations
 
 import collections
-import dataclasses
 import sys
 import threading
 import time
@@ -53,11 +52,15 @@ NODE_SPECS = {
     "queue_size": ParamSpec("Commands waiting for the model; beyond it new ones get an error", 1, 100_000),
 }
 TRANSLATOR_SPECS = {
-    "decoding": ParamSpec("Decoding: trie (grammar- and formula-set-constrained), grammar, free",
-                          choices=("trie", "grammar", "free")),
-    "top_k": ParamSpec("Candidates kept for clarification", 1, 50),
-    "confidence_threshold": ParamSpec("Below it the answer is status clarify", 0.0, 1.0),
+    "decoding": ParamSpec("Decoding: trie (only the domain's formulas), grammar (any well-formed "
+                          "formula over its APs), none (unconstrained)", choices=("trie", "grammar", "none")),
     "beam_size": ParamSpec("Beam width of the decoder", 1, 64),
+    "top_k": ParamSpec("Candidates reported with each answer (for clarification)", 1, 50),
+    "confidence_threshold": ParamSpec("Below this confidence the answer is status clarify", 0.0, 1.0),
+    "max_input_chars": ParamSpec("Longest input the model reads", 1, 1_000_000),
+    "max_source_tokens": ParamSpec("Input tokens kept by the tokenizer", 4, 512),
+    "length_penalty": ParamSpec("Beam length penalty (0: plain log-probability)", -10.0, 10.0),
+    "num_threads": ParamSpec("torch intra-op threads; 0 = torch's default", 0, 64, none_as=0),
 }
 
 

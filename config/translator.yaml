@@ -1,0 +1,20 @@
+# Translator node settings (ROS 2 params file):
+#   translator_node --ros-args --params-file config/translator.yaml
+# Node fields: nl2ltl_ros.ros.translator_node.TranslatorNodeConfig;
+# model fields: nl2ltl_ros.translation.TranslatorConfig (same names, same defaults).
+translator_node:
+  ros__parameters:
+    # Folder of a trained model; "" = the embedded drone model that `nl2ltl-ros demo`
+    # trains into the user cache dir (~/.cache/nl2ltl_ros/models/drone-embedded).
+    model_dir: ""
+    domain: drone
+    max_command_chars: 2000   # longer commands are answered with status error
+    queue_size: 2000          # commands waiting for the model; more are refused with an error
+    decoding: trie            # trie | grammar | none
+    beam_size: 5
+    top_k: 5
+    confidence_threshold: 0.5 # below it: status clarify (the robot should ask)
+    max_input_chars: 2000
+    max_source_tokens: 64
+    length_penalty: 0.0
+    num_threads: 0            # torch threads; 0 = torch's default
