@@ -15,6 +15,9 @@ planner_node:
     max_attitude_rate: 2.0
     max_attitude_accel: 6.0
     margin: 0.02
+    max_improving_solutions: 0
+    polish: true
+    loop: auto
     mip_gap: 0.05
     threads: 1
     dense_samples: 10

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any, Mapping, Optional, Sequence, Union
 
 SOLVERS = ("highs", "cbc", "gurobi")
+LOOPS = ("auto", "hover", "free")
 
 
 @dataclass
@@ -30,6 +31,15 @@ class PlannerConfig:
     tolerances never flip an AP.  ``dense_samples``: samples per step used by
     the verifier between knots.  ``time_limit`` [s] bounds the whole call
     (model building included); ``mip_gap`` is the relative optimality gap.
+    ``max_improving_solutions`` > 0 stops branch and bound after that many
+    improving incumbents (0: run to ``mip_gap``); ``polish`` then re-solves the
+    LP with all binaries fixed, i.e. the best trajectory for the discrete
+    schedule found (which regions when, which loop).  Such plans are FEASIBLE,
+    not OPTIMAL: the time-indexed encoding's LP bound is weak (0 effort until
+    the visit times are branched on), so proofs of optimality cost seconds.
+    ``loop``: ``free`` lets the solver pick the loop-back step (λ, T binaries);
+    ``hover`` fixes it to T-1 (the plan ends hovering); ``auto`` tries
+    ``hover`` first and falls back to ``free`` when that is infeasible.
     """
 
     world: str = "drone"
@@ -45,6 +55,9 @@ class PlannerConfig:
     max_attitude_accel: float = 6.0
     margin: float = 0.02
     mip_gap: float = 0.05
+    max_improving_solutions: int = 0
+    loop: str = "auto"
+    polish: bool = True
     threads: int = 1
     dense_samples: int = 10
     segment_constraints: bool = True
@@ -69,6 +82,8 @@ class PlannerConfig:
             out.append(f"solver must be one of {', '.join(SOLVERS)}, got {self.solver!r}")
         if self.start and len(self.start) not in (3, 12):
             out.append(f"start must hold 3 (position) or 12 (state) numbers, got {len(self.start)}")
+        if self.loop not in LOOPS:
+            out.append(f"loop must be one of {', '.join(LOOPS)}, got {self.loop!r}")
         if self.dense_samples < 1:
             out.append("dense_samples must be >= 1")
         return out

@@ -1,0 +1,294 @@
+"""LTL → mixed-integer linear program on a bounded lasso (CasADi ``Opti``).
+
+Formulation (``T`` = horizon, knots ``x_0..x_T ∈ R^12``, inputs ``u_0..u_{T-1}``)::
+
+    min  dt · Σ_k ||u_k||_1
+    s.t. x_0 = x_start,  x_{k+1} = A x_k + B u_k                (exact ZOH)
+         box bounds on v, θ, θ̇, u at the knots; p_k, θ_k and the mid Bézier
+         points q_k + dt/2·q̇_k inside the bounds, so the whole continuous path is
+         λ ∈ {0,1}^T, Σ λ_l = 1,  |x_T − x_l| ≤ M_x (1 − λ_l)      (lasso: x_T = x_l)
+         [φ]_0 = 1
+
+Trace positions are the knots ``0..T-1``; position ``T-1`` is followed by the
+loop start ``l``.  Every subformula ψ gets a vector ``[ψ] ∈ [0,1]^T`` of
+continuous variables that the constraints pin to the exact 0/1 truth value
+given the binaries (``∧``: y ≤ a, y ≤ b, y ≥ a+b−1; ``∨``: y ≥ a, y ≥ b,
+y ≤ a+b).  Temporal operators use the linear two-pass lasso encoding: a
+*finite* pass ``f`` over positions ``0..T-1`` (LTLf, end value false for
+F/U, true for G) and ``s = f_l`` picked by λ (``s ≤ f_k + 1 − λ_k``,
+``s ≥ f_k − 1 + λ_k``)::
+
+    [F a]_k = f_k ∨ s,   f_k = a_k ∨ f_{k+1}              (f_T = 0)
+    [G a]_k = f_k ∧ s,   f_k = a_k ∧ f_{k+1}              (f_T = 1)
+    [a U b]_k = b_k ∨ (a_k ∧ y_{k+1}),  y_T = s,  f_k = b_k ∨ (a_k ∧ f_{k+1}), f_T = 0
+    [X a]_k = a_{k+1},  [X a]_{T-1} = a_l
+
+so the binaries are only λ and the AP literals: linear in T.  APs use one
+binary per step, and only the side their polarity needs: positive
+``z_k = 1 ⇒ A p_k ≤ b − ε``; negative ``z_k = 0 ⇒ ∃ face j: a_j·p_k ≥ b_j + ε``
+(one binary per face that can separate inside the map).  Big-M per face is the
+range of ``a_j·p`` over the map box.  With ``segment_constraints`` the Bézier
+mid point follows the same side when both ends do (no corner cutting).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from ..ltl.ast import Atom, Binary, Constant, Formula, Unary
+from ..ltl.grammar import Op
+from .config import PlannerConfig
+from .dynamics import discretize
+from .world import Region, World
+
+
+@dataclass
+class Model:
+    """A built MILP: ``opti``, knots ``X (12, T+1)``, inputs ``U (6, T)``, loop ``lam (T,)``."""
+
+    opti: ca.Opti
+    X: ca.MX
+    U: ca.MX
+    lam: ca.MX
+    objective: ca.MX
+    num_binaries: int
+    discrete: list  # the binary MX variables, for fixing them in the polish LP
+
+
+def polarity(f: Formula, sign: int = 1, out=None) -> dict:
+    """Atom name → set of signs (+1 positive, −1 under an odd number of negations)."""
+    out = {} if out is None else out
+    if isinstance(f, Atom):
+        out.setdefault(f.name, set()).add(sign)
+    elif isinstance(f, Unary):
+        polarity(f.operand, -sign if f.op is Op.NOT else sign, out)
+    elif isinstance(f, Binary):
+        polarity(f.left, -sign if f.op is Op.IMPLIES else sign, out)
+        polarity(f.right, sign, out)
+    return out
+
+
+class _Builder:
+    def __init__(self, formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarray, hover: bool):
+        self.hover = hover
+        self.f, self.w, self.c, self.T = formula, world, cfg, int(cfg.horizon)
+        self.opti = ca.Opti("conic")
+        self.nbin = 0
+        self.memo: dict = {}
+        self.discrete: list = []
+        self.lo, self.hi = world.lower, world.upper
+        self.eps = float(cfg.margin)
+        self.pol = polarity(formula)
+        self._dynamics(x0)
+
+    # -- variables ---------------------------------------------------------
+    def binary(self, n: int, m: int = 1) -> ca.MX:
+        v = self.opti.variable(n, m)
+        self.opti.set_domain(v, "integer")
+        self.opti.subject_to(self.opti.bounded(0, ca.vec(v), 1))
+        self.nbin += n * m
+        self.discrete.append(v)
+        return v
+
+    def var(self) -> ca.MX:
+        return self.opti.variable(self.T)
+
+    def ones(self, n: int) -> ca.DM:
+        return ca.DM.ones(n)
+
+    # -- dynamics and lasso --------------------------------------------------
+    def _dynamics(self, x0: np.ndarray) -> None:
+        o, c, T = self.opti, self.c, self.T
+        a, b = discretize(c.dt)
+        X, U = o.variable(12, T + 1), o.variable(6, T)
+        o.subject_to(X[:, 0] == x0)
+        o.subject_to(ca.vec(X[:, 1:]) == ca.vec(ca.mtimes(a, X[:, :T]) + ca.mtimes(b, U)))
+        P, V = X[0:3, :], X[6:9, :]
+        self.P, self.P1, self.P2 = P[:, :T], P[:, :T] + 0.5 * c.dt * V[:, :T], P[:, 1:]
+        lo, hi = ca.repmat(ca.DM(self.lo), 1, T), ca.repmat(ca.DM(self.hi), 1, T)
+        o.subject_to(o.bounded(ca.vec(lo), ca.vec(P[:, 1:]), ca.vec(hi)))
+        o.subject_to(o.bounded(ca.vec(lo), ca.vec(self.P1), ca.vec(hi)))
+        th, om = X[3:6, :], X[9:12, :]
+        o.subject_to(o.bounded(-c.max_attitude, ca.vec(th[:, 1:]), c.max_attitude))
+        o.subject_to(o.bounded(-c.max_attitude, ca.vec(th[:, :T] + 0.5 * c.dt * om[:, :T]), c.max_attitude))
+        o.subject_to(o.bounded(-c.max_velocity, ca.vec(V[:, 1:]), c.max_velocity))
+        o.subject_to(o.bounded(-c.max_attitude_rate, ca.vec(om[:, 1:]), c.max_attitude_rate))
+        o.subject_to(o.bounded(-c.max_acceleration, ca.vec(U[0:3, :]), c.max_acceleration))
+        o.subject_to(o.bounded(-c.max_attitude_accel, ca.vec(U[3:6, :]), c.max_attitude_accel))
+        if self.hover:
+            lam = ca.DM.zeros(T)
+            lam[T - 1] = 1
+        else:
+            lam = self.binary(T)
+            o.subject_to(ca.sum1(lam) == 1)
+        mx = np.concatenate([self.hi - self.lo, [2 * c.max_attitude] * 3,
+                             [2 * c.max_velocity] * 3, [2 * c.max_attitude_rate] * 3])
+        gap = ca.repmat(X[:, T], 1, T) - X[:, :T]
+        slack = ca.mtimes(ca.DM(mx), (1 - lam).T)
+        o.subject_to(ca.vec(gap) <= ca.vec(slack))
+        o.subject_to(ca.vec(gap) >= -ca.vec(slack))
+        S = o.variable(6, T)
+        o.subject_to(ca.vec(S) >= ca.vec(U))
+        o.subject_to(ca.vec(S) >= -ca.vec(U))
+        self.X, self.U, self.lam = X, U, lam
+        self.objective = c.dt * ca.sum1(ca.sum2(S))
+        o.minimize(self.objective)
+
+    def sel(self, v) -> ca.MX:
+        """``v_l`` for the loop start l chosen by λ."""
+        if self.hover:
+            return v[self.T - 1]
+        s = self.opti.variable()
+        self.opti.subject_to(s <= v + 1 - self.lam)
+        self.opti.subject_to(s >= v - 1 + self.lam)
+        return s
+
+    def shift(self, v, last) -> ca.MX:
+        return ca.vertcat(v[1:], last)
+
+    # -- Boolean gates (exact on 0/1 inputs) ---------------------------------
+    def and2(self, a, b, y=None) -> ca.MX:
+        y = self.var() if y is None else y
+        self.opti.subject_to(y <= a)
+        self.opti.subject_to(y <= b)
+        self.opti.subject_to(y >= a + b - 1)
+        return y
+
+    def or2(self, a, b, y=None) -> ca.MX:
+        y = self.var() if y is None else y
+        self.opti.subject_to(y >= a)
+        self.opti.subject_to(y >= b)
+        self.opti.subject_to(y <= a + b)
+        return y
+
+    def until_step(self, y, a, b, nxt) -> None:
+        """``y = b ∨ (a ∧ nxt)`` elementwise."""
+        o = self.opti
+        o.subject_to(y >= b)
+        o.subject_to(y >= a + nxt - 1)
+        o.subject_to(y <= b + a)
+        o.subject_to(y <= b + nxt)
+
+    # -- formulas -------------------------------------------------------------
+    def enc(self, f: Formula):
+        if f in self.memo:
+            return self.memo[f]
+        T = self.T
+        if isinstance(f, Atom):
+            y = self.atom(self.w.regions[f.name], self.pol[f.name])
+        elif isinstance(f, Constant):
+            y = ca.DM.ones(T) * float(f.value)
+        elif isinstance(f, Unary):
+            a = self.enc(f.operand)
+            if f.op is Op.NOT:
+                y = 1 - a
+            elif f.op is Op.NEXT:
+                y = self.shift(a, self.sel(a))
+            elif f.op is Op.FINALLY:
+                fin = self.var()
+                self.or2(a, self.shift(fin, 0), fin)
+                y = self.or2(fin, self.sel(fin) * self.ones(T))
+            elif f.op is Op.GLOBALLY:
+                fin = self.var()
+                self.and2(a, self.shift(fin, 1), fin)
+                y = self.and2(fin, self.sel(fin) * self.ones(T))
+        elif isinstance(f, Binary):
+            a, b = self.enc(f.left), self.enc(f.right)
+            if f.op is Op.AND:
+                y = self.and2(a, b)
+            elif f.op is Op.OR:
+                y = self.or2(a, b)
+            elif f.op is Op.IMPLIES:
+                y = self.or2(1 - a, b)
+            elif f.op is Op.UNTIL:
+                fin, y = self.var(), self.var()
+                self.until_step(fin, a, b, self.shift(fin, 0))
+                self.until_step(y, a, b, self.shift(y, self.sel(fin)))
+        self.memo[f] = y
+        return y
+
+    def faces(self, r: Region):
+        """Face ranges over the map: ``(max_j, min_j)`` of ``a_j·p`` on the bounds box."""
+        a = r.A
+        top = np.maximum(a * self.lo, a * self.hi).sum(axis=1)
+        bot = np.minimum(a * self.lo, a * self.hi).sum(axis=1)
+        return top, bot
+
+    def atom(self, r: Region, signs: set) -> ca.MX:
+        o, T, eps = self.opti, self.T, self.eps
+        top, bot = self.faces(r)
+        pos, neg = 1 in signs, -1 in signs
+        inside_possible = bool(np.all(bot <= r.b - eps))
+        rows = np.flatnonzero(top >= r.b + eps)  # faces that can separate within the map
+        if not inside_possible:
+            return ca.DM.zeros(T)
+        if neg and not pos and len(rows) == 0:
+            return ca.DM.ones(T)
+        if neg and not pos:
+            fb = self.binary(len(rows), T)
+            z = 1 - ca.sum1(fb).T
+            o.subject_to(ca.sum1(fb).T <= 1)
+        else:
+            z = self.binary(T)
+            fb = self.binary(len(rows), T) if neg and len(rows) else None
+            if fb is not None:
+                o.subject_to(ca.sum1(fb).T >= 1 - z)
+            elif neg:
+                o.subject_to(z == 1)  # never ε-outside within the map
+        zn = self.shift(z, self.sel(z))
+        seg = self.c.segment_constraints
+        if pos:
+            m = ca.DM(np.maximum(top - (r.b - eps), 0.0))
+            bb = ca.repmat(ca.DM(r.b - eps), 1, T)
+            o.subject_to(ca.vec(ca.mtimes(ca.DM(r.A), self.P)) <= ca.vec(bb + ca.mtimes(m, (1 - z).T)))
+            if seg:
+                o.subject_to(ca.vec(ca.mtimes(ca.DM(r.A), self.P1)) <= ca.vec(bb + ca.mtimes(m, (2 - z - zn).T)))
+        if fb is not None:
+            ar, br = r.A[rows], r.b[rows] + eps
+            m = ca.repmat(ca.DM(br - bot[rows]), 1, T)
+            bb = ca.repmat(ca.DM(br), 1, T)
+            o.subject_to(ca.vec(ca.mtimes(ca.DM(ar), self.P)) >= ca.vec(bb - m * (1 - fb)))
+            if seg:
+                relax = m * (1 - fb) + m * ca.repmat((z + zn).T, len(rows), 1)
+                o.subject_to(ca.vec(ca.mtimes(ca.DM(ar), self.P1)) >= ca.vec(bb - relax))
+                o.subject_to(ca.vec(ca.mtimes(ca.DM(ar), self.P2)) >= ca.vec(bb - relax))
+        return z
+
+    def obstacle(self, r: Region) -> None:
+        """Every step, knots and Bézier mid point, strictly outside ``r`` (by ε)."""
+        o, T = self.opti, self.T
+        top, bot = self.faces(r)
+        rows = np.flatnonzero(top >= r.b + self.eps)
+        if len(rows) == 0:
+            raise ValueError(f"obstacle {r.name} covers the whole map")
+        ar, br = ca.DM(r.A[rows]), r.b[rows] + self.eps
+        bb = ca.repmat(ca.DM(br), 1, T)
+        if len(rows) == 1:
+            relax = ca.DM.zeros(1, T)
+        else:
+            fb = self.binary(len(rows), T)
+            o.subject_to(ca.sum1(fb).T >= 1)
+            relax = ca.repmat(ca.DM(br - bot[rows]), 1, T) * (1 - fb)
+        for pts in (self.P, self.P1, self.P2):
+            o.subject_to(ca.vec(ca.mtimes(ar, pts)) >= ca.vec(bb - relax))
+
+
+def build(formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarray, hover: bool = False) -> Model:
+    """Build the MILP for ``formula`` from start state ``x0 (12,)``; atoms must exist in ``world``.
+
+    ``hover=True`` fixes the loop to ``l = T-1`` (``x_T = x_{T-1}``: the plan ends
+    hovering, the trace ends ``w_{T-1}^ω``), which removes λ's T binaries.
+    """
+    b = _Builder(formula, world, cfg, np.asarray(x0, float), hover)
+    for obs in world.obstacles:
+        b.obstacle(obs)
+    root = b.enc(formula)
+    if isinstance(root, ca.DM):
+        if float(root[0]) < 0.5:
+            b.opti.subject_to(b.X[0, 0] >= b.hi[0] + 1.0)  # constant false: an infeasible model
+    else:
+        b.opti.subject_to(root[0] == 1)
+    return Model(b.opti, b.X, b.U, b.lam, b.objective, b.nbin, b.discrete)

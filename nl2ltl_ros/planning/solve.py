@@ -1,0 +1,111 @@
+"""Run a built :class:`~.encoding.Model` through CasADi's MILP interfaces.
+
+``highs`` and ``cbc`` ship with CasADi; ``gurobi`` needs a licensed Gurobi
+library (CasADi loads ``libgurobi<GUROBI_VERSION>.so``).  The time limit is
+handed to the solver; :class:`SolveOutcome` reports whether it ran out and
+whether an incumbent (a feasible plan) exists at that point.  An incumbent
+that is not proven optimal is *polished*: the binaries are fixed and the LP
+re-solved, giving the least-effort trajectory for that discrete schedule.
+"""
+
+from __future__ import annotations
+
+import enum
+import time
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from .config import PlannerConfig
+from .encoding import Model
+
+
+class Outcome(enum.Enum):
+    OPTIMAL = "optimal"
+    FEASIBLE = "feasible"  # incumbent at a time or solution limit
+    INFEASIBLE = "infeasible"
+    TIMEOUT = "timeout"  # no incumbent at the time limit
+    FAILED = "failed"
+
+
+@dataclass
+class SolveOutcome:
+    outcome: Outcome
+    message: str
+    solve_time: float
+    X: np.ndarray = field(default_factory=lambda: np.zeros((12, 0)))
+    U: np.ndarray = field(default_factory=lambda: np.zeros((6, 0)))
+    lam: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    objective: float = float("nan")
+
+
+def solver_options(cfg: PlannerConfig, time_limit: float, solution_limit: int = 0) -> dict:
+    t = max(float(time_limit), 0.05)
+    base = {"error_on_fail": False}
+    if cfg.solver == "highs":
+        h = {"time_limit": t, "mip_rel_gap": float(cfg.mip_gap), "output_flag": False,
+             "threads": int(cfg.threads), "random_seed": 0}
+        if solution_limit > 0:
+            h["mip_max_improving_sols"] = int(solution_limit)
+        base["highs"] = h
+    elif cfg.solver == "cbc":
+        base["cbc"] = {"MaximumSeconds": t, "AllowableFractionGap": float(cfg.mip_gap), "logLevel": 0}
+    elif cfg.solver == "gurobi":
+        g = {"TimeLimit": t, "MIPGap": float(cfg.mip_gap), "OutputFlag": 0, "Threads": int(cfg.threads)}
+        if solution_limit > 0:
+            g["SolutionLimit"] = int(solution_limit)
+        base["gurobi"] = g
+    return base
+
+
+def _run(model: Model, cfg: PlannerConfig, time_limit: float, solution_limit: int):
+    """One solver call → (outcome, status text, wall time, value getter or None)."""
+    opti = model.opti
+    t0 = time.perf_counter()
+    try:
+        opti.solver(cfg.solver, solver_options(cfg, time_limit, solution_limit))
+    except Exception as e:  # noqa: BLE001 - plugin load failures, licence errors
+        return Outcome.FAILED, f"{cfg.solver} unavailable: {str(e).strip().splitlines()[-1]}", 0.0, None
+    try:
+        sol = opti.solve()
+        value = sol.value
+    except Exception:  # noqa: BLE001 - CasADi raises on any non-optimal return
+        value = opti.debug.value
+    elapsed = time.perf_counter() - t0
+    try:
+        stats = opti.stats()
+    except Exception:  # noqa: BLE001
+        stats = {}
+    status = str(stats.get("return_status", "")).strip()
+    low = status.lower()
+    has_primal = str(stats.get("primal_solution_status", "")).lower() == "feasible"
+    if "infeasible" in low and "unbounded" not in low:
+        return Outcome.INFEASIBLE, status, elapsed, None
+    if low == "optimal" or (stats.get("success") and "limit" not in low):
+        return Outcome.OPTIMAL, status, elapsed, value
+    if "limit" in low:
+        return (Outcome.FEASIBLE, status, elapsed, value) if has_primal else (Outcome.TIMEOUT, status, elapsed, None)
+    return Outcome.FAILED, f"{cfg.solver}: {status or 'unknown solver status'}", elapsed, None
+
+
+def solve(model: Model, cfg: PlannerConfig, time_limit: float) -> SolveOutcome:
+    """Solve ``model`` within ``time_limit`` seconds (never raises for solver trouble)."""
+    t0 = time.perf_counter()
+    outcome, status, _, value = _run(model, cfg, time_limit, int(cfg.max_improving_solutions))
+    if value is None:
+        return SolveOutcome(outcome, status, time.perf_counter() - t0)
+    vals = [np.round(np.asarray(value(v), float)) for v in model.discrete]
+    if outcome is Outcome.FEASIBLE and cfg.polish:
+        left = time_limit - (time.perf_counter() - t0)
+        if left > 0.05:
+            for v, fixed in zip(model.discrete, vals):
+                model.opti.subject_to(ca.vec(v) == ca.vec(ca.DM(fixed)))
+            o2, s2, _, v2 = _run(model, cfg, left, 0)
+            if o2 is Outcome.OPTIMAL:
+                value, status = v2, f"{status}; polished"
+    X = np.atleast_2d(np.asarray(value(model.X), float))
+    U = np.atleast_2d(np.asarray(value(model.U), float))
+    lam = np.asarray(value(model.lam), float).reshape(-1)
+    obj = float(value(model.objective))
+    return SolveOutcome(outcome, status, time.perf_counter() - t0, X, U, lam, obj)
