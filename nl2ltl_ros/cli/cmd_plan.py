@@ -61,6 +61,10 @@ def run(args) -> int:
         except ImportError:
             print("error: --rrd needs nl2ltl_ros.viz.rerun_viz (not available in this install)", file=sys.stderr)
             return 1
-        write_plan_recording(args.rrd, planner.world, result, args.formula)
+        try:
+            write_plan_recording(args.rrd, planner.world, result, args.formula)
+        except Exception as e:  # noqa: BLE001 - a viewer problem must not hide the plan
+            print(f"error: could not write {args.rrd}: {e}", file=sys.stderr)
+            return 1
         print(f"wrote {args.rrd}", file=sys.stderr)
     return code

@@ -22,7 +22,7 @@ from typing import Optional
 
 import numpy as np
 
-from ..ltl.ast import TRUE, FALSE, Atom, Binary, Constant, Formula, Unary, And, Or, children
+from ..ltl.ast import TRUE, FALSE, Atom, Binary, Constant, Formula, Unary, And, Or, atoms, children
 from ..ltl.grammar import Op
 from ..ltl.trace import evaluate
 from .world import World
@@ -102,9 +102,11 @@ def _conj(fs: list[Formula]) -> Formula:
     return out
 
 
-def cell_valuations(world: World, margin: float) -> Optional[list[frozenset]]:
-    """Distinct valuations realizable ε-robustly in the map (boxes only; else None)."""
-    regions = list(world.regions.values()) + list(world.obstacles)
+def cell_valuations(world: World, margin: float, names=None) -> Optional[list[frozenset]]:
+    """Distinct valuations of the regions ``names`` (default all) realizable ε-robustly
+    in the free map; None unless those regions and the obstacles are all boxes."""
+    names = list(world.regions) if names is None else sorted(names)
+    regions = [world.regions[n] for n in names] + list(world.obstacles)
     if not all(r.is_box for r in regions):
         return None
     boxes = [r.box for r in regions]
@@ -121,7 +123,8 @@ def cell_valuations(world: World, margin: float) -> Optional[list[frozenset]]:
     free = np.ones(len(pts), bool)
     for o in world.obstacles:
         free &= ~o.contains(pts)
-    return sorted(set(world.valuations(pts[free])), key=sorted)
+    sub = World(world.name, world.lower, world.upper, {n: world.regions[n] for n in names})
+    return sorted(set(sub.valuations(pts[free])), key=sorted)
 
 
 def unsatisfiable_reason(formula: Formula, world: World, start_pos: np.ndarray, margin: float) -> Optional[str]:
@@ -131,7 +134,7 @@ def unsatisfiable_reason(formula: Formula, world: World, start_pos: np.ndarray, 
         where = ", ".join(sorted(w0)) or "no region"
         return (f"cannot hold at the start {np.round(start_pos, 3).tolist()} (in {where}): "
                 f"the formula already fails at step 0")
-    vals = cell_valuations(world, margin)
+    vals = cell_valuations(world, margin, atoms(formula))
     if vals is None:
         return None
     inv = _conj([c.operand for c in conjuncts(formula)

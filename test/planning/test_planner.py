@@ -1,0 +1,101 @@
+"""Statuses and messages of the planner facade, verification of corrupted plans,
+time limits, and the ``plan`` CLI."""
+
+import json
+import time
+
+import numpy as np
+import pytest
+
+from nl2ltl_ros.ltl.infix import parse_infix
+from nl2ltl_ros.planning import Planner, PlanStatus
+from nl2ltl_ros.planning.dynamics import rollout, start_state
+from nl2ltl_ros.planning.verify import verify_plan
+
+from planning_helpers import corridor, small_config
+
+
+@pytest.fixture(scope="module")
+def good():
+    w = corridor()
+    cfg = small_config()
+    r = Planner(cfg, w).plan("F ( a & F b )")
+    assert r.ok and r.verified
+    return w, cfg, r
+
+
+def test_verifier_accepts_the_plan_and_catches_corruptions(good):
+    w, cfg, r = good
+    f, x0 = parse_infix("F ( a & F b )"), start_state(w.start)
+    assert verify_plan(f, w, cfg, r.states, r.inputs, r.loop_index, x0) == []
+    bad = r.states.copy()
+    bad[4, 0] += 0.5  # a teleport: breaks the dynamics
+    assert any(v.startswith("dynamics") for v in verify_plan(f, w, cfg, bad, r.inputs, r.loop_index, x0))
+    still = np.zeros_like(r.inputs)  # consistent dynamics, but never reaches a or b
+    v = verify_plan(f, w, cfg, rollout(x0, still, cfg.dt), still, cfg.horizon - 1, x0)
+    assert v == ["formula: false on the knot trace (lasso)"]
+    fast = r.inputs * 0 + 2.0  # saturating push: leaves the map and exceeds the speed limit
+    v = verify_plan(f, w, cfg, rollout(x0, fast, cfg.dt), fast, 0, x0)
+    assert any("velocity" in m for m in v) and any("leaves the map" in m for m in v)
+
+
+def test_unknown_ap_is_an_error_without_a_model():
+    t = time.perf_counter()
+    r = Planner(small_config(), corridor()).plan("F ( a & F kitchen )")
+    assert r.status is PlanStatus.ERROR and "kitchen" in r.reason
+    assert r.num_variables == 0 and time.perf_counter() - t < 0.5
+
+
+def test_malformed_formula_reports_the_position():
+    r = Planner(small_config(), corridor()).plan("F ( a & ")
+    assert r.status is PlanStatus.ERROR and "malformed" in r.reason and "position 8" in r.reason
+
+
+@pytest.mark.parametrize("text, words", [
+    ("F a & G b", "start"),            # start not in the G region
+    ("G ! a & F ( a & c )", "no point"),  # a and c are disjoint
+    ("F ( c & ! w & ! c )", "no point"),
+    ("a U b", "start"),
+])
+def test_obviously_unsatisfiable_is_infeasible_fast(text, words):
+    t = time.perf_counter()
+    r = Planner(small_config(), corridor()).plan(text)
+    assert r.status is PlanStatus.INFEASIBLE and words in r.reason
+    assert time.perf_counter() - t < 0.5 and r.num_variables == 0
+
+
+def test_bad_start():
+    p = Planner(small_config(), corridor())
+    assert p.plan("F a", start=[20, 0, 0]).status is PlanStatus.ERROR
+    assert "outside the map" in p.plan("F a", start=[20, 0, 0]).reason
+    assert p.plan("F a", start=[1, 2]).status is PlanStatus.ERROR
+
+
+def test_time_limit_is_honoured():
+    cfg = small_config(horizon=60, dt=0.25, time_limit=1.0, max_improving_solutions=0, mip_gap=0.0)
+    t = time.perf_counter()
+    r = Planner(cfg, corridor()).plan("G F a & G F b & G F c & G ! w")
+    elapsed = time.perf_counter() - t
+    assert elapsed < 2.5
+    assert r.status in (PlanStatus.TIMEOUT, PlanStatus.FEASIBLE, PlanStatus.INFEASIBLE), r.reason
+    if r.status is PlanStatus.FEASIBLE:
+        assert r.verified and "limit" in r.reason
+
+
+def test_result_to_dict_is_json(good):
+    d = json.loads(json.dumps(good[2].to_dict()))
+    assert d["status"] in ("optimal", "feasible") and len(d["states"]) == 11 and len(d["inputs"]) == 10
+    r = Planner(small_config(), corridor()).plan("F nowhere")
+    assert json.loads(json.dumps(r.to_dict()))["objective"] is None
+
+
+def test_plan_cli_drone(capsys):
+    from nl2ltl_ros.cli import main
+
+    rc = main(["plan", "--world", "drone", "--formula", "F ( blue_room )", "--horizon", "10", "--dt", "1.0",
+               "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert rc == 0 and out["status"] in ("optimal", "feasible") and out["verified"]
+    assert main(["plan", "--formula", "F ( kitchen )"]) == 2
+    assert "kitchen" in capsys.readouterr().out
+    assert main(["plan", "--formula", "F ( blue_room ) & G ( green_room )"]) == 1
