@@ -99,6 +99,7 @@ def domain_from_dict(data: dict, *, path: Path | None = None) -> Domain:
             name=str(a["name"]), phrase=" ".join(str(a["phrase"]).split()),
             letter=str(a["letter"]) if a.get("letter") is not None else None,
             descriptions=tuple(a.get("descriptions") or ()), tags=tuple(a.get("tags") or ()),
+            actions=tuple(a.get("actions") or ()),
         ))
     names = [a.name for a in aps]
     if len(set(names)) != len(names):

@@ -40,13 +40,16 @@ class AtomicProposition:
     """One AP: ``name`` (identifier in formulas), ``phrase`` (its canonical-form
     words), ``letter`` (prefix-notation token, where the dataset uses one),
     ``descriptions`` (English referring expressions for synthesis) and
-    ``tags`` (groups that structure fills can range over)."""
+    ``tags`` (groups that structure fills can range over) and ``actions``
+    (imperative verb phrases that achieve it, for APs that are not plain
+    places, e.g. "push the chair into the blue room"; used by synthesis)."""
 
     name: str
     phrase: str
     letter: Optional[str] = None
     descriptions: tuple[str, ...] = ()
     tags: tuple[str, ...] = ()
+    actions: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)

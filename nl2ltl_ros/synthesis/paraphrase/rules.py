@@ -1,0 +1,131 @@
+"""The embedded, offline paraphraser: a rule-based augmenter for robot commands.
+
+For a sentence and the formula it means, each paraphrase is built in layers:
+
+1. *Content* — one of: an idiom realisation from :mod:`..phrasebook` (verbs,
+   connectives, "before B, A" / "B via A" orders, referring expressions from
+   the domain's AP descriptions), a human template of the structure with
+   content-word synonyms, the source sentence itself with synonyms, or the
+   compositional back-translation with sampled words (any other formula).
+2. *Reordering* of a commutative operator (∨ in "a or b, then c"): the row is
+   labelled with the reordered formula when the domain has it, so mention
+   order keeps matching label order as in the human data.  ∧ reorders
+   ("avoid b and go to a") live in the templates; they keep the label.
+3. *Register* — imperative, polite, narrative or terse.
+4. *Noise* (probability ``noise``) — typos, dropped articles or punctuation.
+
+Every choice comes from one ``random.Random`` seeded by (seed, sentence,
+formula), so the output is deterministic under a seed and independent of the
+order sentences are processed in.
+"""
+
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass
+
+from ...domain import Domain
+from ...ltl.ast import Formula, rename_atoms
+from ..backtranslate import BackTranslator
+from ..frames import match_frame
+from ..phrasebook import PHRASEBOOK
+from ..realise import RandomChoice, Realiser
+from ..templates import template_sentence
+from . import noise as nz
+from .base import Paraphrase
+
+
+@dataclass(frozen=True)
+class RulesConfig:
+    seed: int = 0
+    noise: float = 0.1          # probability that a paraphrase gets user noise
+    synonym_rate: float = 0.5   # per matched content word, in template/source text
+    #: register probabilities: imperative, polite, narrative, terse (rest: imperative)
+    polite: float = 0.15
+    narrative: float = 0.1
+    terse: float = 0.08
+    #: attempts per requested paraphrase before giving up on distinct ones
+    attempts_per_output: int = 12
+
+    def __post_init__(self) -> None:
+        for name in ("noise", "synonym_rate", "polite", "narrative", "terse"):
+            v = getattr(self, name)
+            if not 0.0 <= v <= 1.0:
+                raise ValueError(f"RulesConfig.{name} must be in [0, 1], got {v}")
+        if self.polite + self.narrative + self.terse > 1.0:
+            raise ValueError("RulesConfig: polite + narrative + terse must not exceed 1")
+
+
+class RulesParaphraser:
+    name = "rules"
+
+    def __init__(self, domain: Domain, config: RulesConfig = RulesConfig()):
+        self.domain, self.config = domain, config
+        texts = [d for ap in domain.aps for d in ap.descriptions + ap.actions] + [ap.phrase for ap in domain.aps]
+        self.protected = nz.protected_words(texts)
+
+    # --- layers -------------------------------------------------------------
+    def content(self, source: str, f: Formula, rng: random.Random) -> tuple[str, Formula]:
+        choose = RandomChoice(rng)
+        frame = match_frame(f)
+        options = ["source"]
+        if frame is not None:
+            options += ["frame"] * 6
+        has_template = template_sentence(self.domain, f, choose) is not None
+        if has_template:
+            options += ["template"] * (2 if frame is not None else 8)
+        if frame is None and not has_template:
+            options += ["compositional"] * 2
+        kind = rng.choice(options)
+        if kind == "frame":
+            roles, label = dict(frame.roles), f
+            for x, y in frame.swaps:
+                if rng.random() < 0.5:
+                    swapped = rename_atoms(f, {roles[x]: roles[y], roles[y]: roles[x]})
+                    if swapped in self.domain.formula_set or f not in self.domain.formula_set:
+                        roles[x], roles[y], label = roles[y], roles[x], swapped
+            text = Realiser(self.domain, choose).fill(rng.choice(PHRASEBOOK[frame.kind]), roles)
+            return text, label
+        if kind == "template":
+            text = template_sentence(self.domain, f, choose) or source
+            return nz.substitute_synonyms(text, rng, self.config.synonym_rate), f
+        if kind == "compositional":
+            return BackTranslator(self.domain, choose)(f), f
+        return nz.substitute_synonyms(source.lower(), rng, self.config.synonym_rate), f
+
+    def register(self, text: str, rng: random.Random) -> str:
+        c, r = self.config, rng.random()
+        if r < c.polite:
+            return nz.polite(text, rng)
+        if r < c.polite + c.narrative:
+            return nz.narrative(text, rng)
+        if r < c.polite + c.narrative + c.terse:
+            return nz.terse(text, rng)
+        return text
+
+    def one(self, source: str, f: Formula, rng: random.Random) -> Paraphrase:
+        text, label = self.content(source, f, rng)
+        text = self.register(nz.tidy(text), rng)
+        if rng.random() < self.config.noise:
+            text = nz.add_noise(text, rng, self.protected)
+        if rng.random() < 0.3:
+            text = f"{text} ."
+        return Paraphrase(nz.tidy(text), label)
+
+    # --- interface ------------------------------------------------------------
+    def paraphrase(self, source: str, formula: Formula, n: int) -> list[Paraphrase]:
+        if n <= 0:
+            return []
+        self.domain.check_atoms(formula)
+        rng = random.Random(f"{self.config.seed}|{source}|{formula!r}")
+        seen = {nz.tidy(source)}
+        out: list[Paraphrase] = []
+        for _ in range(n * self.config.attempts_per_output):
+            p = self.one(source, formula, rng)
+            key = p.text.rstrip(" .")
+            if p.text and key not in seen:
+                seen.add(key)
+                out.append(p)
+                if len(out) == n:
+                    break
+        return out

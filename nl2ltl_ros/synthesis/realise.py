@@ -1,0 +1,179 @@
+"""Fill slot templates with a domain's words.
+
+A template is plain text with slots in braces; a slot names a phrasing and the
+frame roles it applies to::
+
+    {a}            referring expression of role a      ("the blue room")
+    {go:a}         imperative "reach a"                ("go to the blue room",
+                   or the AP's own action, "push the chair into the blue room")
+    {going:a}      gerund of {go:a}                    ("heading to the blue room")
+    {reach:a} {reaching:a}      arriving, after "you" / as gerund
+    {avoid:a} {avoiding:a}      keep out of a
+    {enter:a} {entering:a}      after a negation    ("do not enter a")
+    {without:a}    "without entering a"
+    {never:a}      "never go to a"
+    {stay:a} {staying:a}        remain in/on a
+    {then}         sequencing connective           ("and then")
+    {np_or:a,b} {go_or:a,b} {going_or:a,b}   disjunction, "the blue or red room"
+    {chain}        a sequence of any length over roles a0, a1, …
+
+Which phrasing fills a slot is up to a :class:`Chooser`: :class:`FirstChoice`
+gives the structured English of back-translation, :class:`RandomChoice` the
+variation of the rules paraphraser.
+"""
+
+from __future__ import annotations
+
+import random
+import re
+from typing import Mapping, Protocol, Sequence, TypeVar
+
+from ..domain import Domain
+from . import lexicon as lx
+
+T = TypeVar("T")
+SLOT = re.compile(r"\{(\w+)(?::([\w,]+))?\}")
+
+
+class TemplateError(ValueError):
+    """A template names an unknown slot or a role the frame does not bind."""
+
+
+class Chooser(Protocol):
+    def pick(self, options: Sequence[T]) -> T: ...
+
+
+class FirstChoice:
+    """Always the first option: deterministic structured English."""
+
+    def pick(self, options: Sequence[T]) -> T:
+        return options[0]
+
+
+class RandomChoice:
+    """A uniformly random option from a seeded generator."""
+
+    def __init__(self, rng: random.Random):
+        self.rng = rng
+
+    def pick(self, options: Sequence[T]) -> T:
+        return options[self.rng.randrange(len(options))]
+
+
+def prefer_first(options: Sequence[T], weight: float) -> tuple[T, ...]:
+    """``options`` with the first repeated so a uniform pick returns it with about
+    probability ``weight``: the plain wording stays the most common, as in real use."""
+    rest = len(options) - 1
+    if rest <= 0 or weight <= 0:
+        return tuple(options)
+    extra = max(0, round(weight * rest / (1 - weight)) - 1) if weight < 1 else 0
+    return (options[0],) * extra + tuple(options)
+
+
+class Realiser:
+    """Turns slot templates into English for one domain."""
+
+    def __init__(self, domain: Domain, chooser: Chooser | None = None):
+        self.domain, self.choose = domain, chooser or FirstChoice()
+
+    # --- words for one AP ---------------------------------------------------
+    def np(self, name: str) -> str:
+        ap = self.domain.ap(name)
+        return self.choose.pick(prefer_first(ap.descriptions, 0.5)) if ap.descriptions else ap.phrase
+
+    def _actions(self, name: str) -> tuple[str, ...]:
+        return self.domain.ap(name).actions
+
+    def _enclosed(self, np: str) -> bool:
+        return lx.head_noun(np) in lx.ENCLOSED_NOUNS
+
+    def _prep(self, np: str) -> str:
+        return "on" if lx.head_noun(np) in lx.ON_NOUNS else "in"
+
+    def _move(self, np: str) -> tuple[str, str]:
+        verbs = lx.MOVE + (lx.MOVE_ENCLOSED if self._enclosed(np) else ())
+        return self.choose.pick(prefer_first(verbs, 0.3))
+
+    def _enter_words(self, np: str, words: Sequence[str]) -> Sequence[str]:
+        if self._enclosed(np):
+            return words
+        return [w for w in words if not any(k in w for k in ("enter", "into", " in"))] or words
+
+    def go(self, name: str) -> str:
+        actions = self._actions(name)
+        if actions:
+            return self.choose.pick(actions)
+        np = self.np(name)
+        return f"{self._move(np)[0]} {np}"
+
+    def going(self, name: str) -> str:
+        actions = self._actions(name)
+        if actions:
+            return lx.gerund(self.choose.pick(actions))
+        np = self.np(name)
+        return f"{self._move(np)[1]} {np}"
+
+    def slot(self, kind: str, names: Sequence[str]) -> str:
+        if kind == "np":
+            return self.np(names[0])
+        if kind in ("go", "going"):
+            return self.go(names[0]) if kind == "go" else self.going(names[0])
+        np = self.np(names[0]) if names else ""
+        if kind == "reach":
+            return f"{self.choose.pick(lx.ARRIVE)} {np}"
+        if kind == "reaching":
+            return f"{self.choose.pick(lx.ARRIVING)} {np}"
+        if kind in ("avoid", "avoiding"):
+            return f"{self.choose.pick(lx.AVOID)[kind == 'avoiding']} {np}"
+        if kind == "enter":
+            return f"{self.choose.pick(self._enter_words(np, lx.ENTER))} {np}"
+        if kind == "entering":
+            return f"{self.choose.pick(self._enter_words(np, lx.ENTERING))} {np}"
+        if kind == "without":
+            return f"without {self.choose.pick(self._enter_words(np, lx.ENTERING))} {np}"
+        if kind == "never":
+            return f"{self.choose.pick(self._enter_words(np, lx.NEVER))} {np}"
+        if kind in ("stay", "staying"):
+            verb = self.choose.pick(lx.STAY)[kind == "staying"].format(prep=self._prep(np))
+            return f"{verb} {np}"
+        if kind == "then":
+            return self.choose.pick(lx.THEN)
+        if kind in ("np_or", "go_or", "going_or"):
+            return self._disjunction(kind, names)
+        raise TemplateError(f"unknown slot {{{kind}}}")
+
+    def _disjunction(self, kind: str, names: Sequence[str]) -> str:
+        first, second = self.np(names[0]), self.np(names[1])
+        phrase = f"{first} or {second}"
+        # "the blue room or the red room" → "the blue or red room" (shared determiner and head)
+        w1, w2 = first.split(), second.split()
+        if len(w1) == len(w2) == 3 and w1[0] == w2[0] and w1[2] == w2[2] and self.choose.pick((False, True)):
+            phrase = f"{w1[0]} {w1[1]} or {w2[1]} {w1[2]}"
+        if kind == "np_or":
+            return phrase
+        verb = self._move(first)[kind == "going_or"]
+        return f"{verb} {'either ' if self.choose.pick((False, True)) else ''}{phrase}"
+
+    # --- templates ----------------------------------------------------------
+    def fill(self, template: str, roles: Mapping[str, str]) -> str:
+        def one(m: re.Match) -> str:
+            kind, arg = m.group(1), m.group(2)
+            if kind == "chain":
+                return self._chain(roles)
+            if arg is None and kind in roles:  # bare {a}
+                return self.np(roles[kind])
+            names = []
+            for role in (arg.split(",") if arg else []):
+                if role not in roles:
+                    raise TemplateError(f"template {template!r} uses role {role!r}, bound: {sorted(roles)}")
+                names.append(roles[role])
+            return self.slot(kind, names)
+
+        return " ".join(SLOT.sub(one, template).split())
+
+    def _chain(self, roles: Mapping[str, str]) -> str:
+        ordered = [roles[k] for k in sorted(roles, key=lambda r: int(r[1:]))]
+        parts = [self.go(ordered[0])]
+        for name in ordered[1:]:
+            parts.append(f", {self.choose.pick(lx.THEN)} {self.go(name)}")
+        return " ".join(parts)
