@@ -121,15 +121,22 @@ def _prob(x: Any) -> Optional[float]:
 
 
 def _candidates(items: Optional[Iterable[Any]]) -> list[dict]:
+    """Candidates as ``{"ltl", "confidence"[, "text"]}`` from Candidate objects, dicts or pairs."""
     out = []
     for c in items or ():
+        text = None
         if isinstance(c, dict):
-            ltl, conf = c.get("ltl") or c.get("formula") or "", c.get("confidence", c.get("score"))
+            ltl, conf = c.get("ltl"), c.get("confidence", c.get("probability"))
+            text = c.get("text")
         elif isinstance(c, (tuple, list)):
             ltl, conf = c[0], (c[1] if len(c) > 1 else None)
         else:
-            ltl, conf = getattr(c, "ltl", None) or str(c), getattr(c, "confidence", None)
-        out.append({"ltl": str(ltl), "confidence": _prob(conf)})
+            ltl, text = getattr(c, "ltl", None), getattr(c, "text", None)
+            conf = getattr(c, "probability", getattr(c, "confidence", None))
+        item = {"ltl": str(ltl or ""), "confidence": _prob(conf)}
+        if text is not None:
+            item["text"] = str(text)
+        out.append(item)
     return out
 
 

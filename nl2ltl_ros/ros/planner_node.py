@@ -29,7 +29,7 @@ from visualization_msgs.msg import MarkerArray
 
 from . import messages as m
 from .convert import plan_to_path, world_markers
-from .params import ConfigError, ParamSpec, declare_config
+from .params import ConfigError, ParamSpec, declare_config, watch_config
 from .qos import latched_qos, result_reader_qos
 
 
@@ -83,6 +83,11 @@ PLANNER_SPECS = {
     "threads": ParamSpec("Solver threads", 1, 64),
     "dense_samples": ParamSpec("Verifier samples per step between knots", 1, 1000),
     "segment_constraints": ParamSpec("Constrain the straight segments between knots too"),
+    "max_improving_solutions": ParamSpec("Stop branch and bound after this many improving plans "
+                                         "(0: run to mip_gap)", 0, 1000),
+    "loop": ParamSpec("Loop-back step: auto (hover, else free), hover (end hovering), free",
+                      choices=("auto", "hover", "free")),
+    "polish": ParamSpec("Re-solve the LP with the binaries fixed after an early stop"),
 }
 
 
@@ -95,10 +100,14 @@ class PlannerNode(Node):
         super().__init__(node_name, namespace=namespace, context=context, cli_args=cli_args,
                          parameter_overrides=parameter_overrides or [])
         self.settings = declare_config(self, PlannerNodeConfig, NODE_SPECS)
+        watch_config(self, PlannerNodeConfig, NODE_SPECS, lambda: self.settings,
+                     lambda c: setattr(self, "settings", c))
         if planner is None:
             from ..planning import Planner, PlannerConfig
 
             planner = Planner(declare_config(self, PlannerConfig, PLANNER_SPECS))
+            watch_config(self, PlannerConfig, PLANNER_SPECS, lambda: self.planner.config,
+                         lambda c: setattr(self.planner, "config", c))  # used from the next plan on
         self.planner = planner
         self.world = planner.world
         self._queue: collections.deque = collections.deque()

@@ -26,7 +26,7 @@ from rclpy.node import Node
 from std_msgs.msg import String
 
 from . import messages as m
-from .params import ConfigError, ParamSpec, declare_config
+from .params import ConfigError, ParamSpec, declare_config, watch_config
 from .qos import COMMAND_DEPTH, command_qos, latched_qos
 
 
@@ -89,6 +89,8 @@ class TranslatorNode(Node):
         super().__init__(node_name, namespace=namespace, context=context, cli_args=cli_args,
                          parameter_overrides=parameter_overrides or [])
         self.settings = declare_config(self, TranslatorNodeConfig, NODE_SPECS)
+        watch_config(self, TranslatorNodeConfig, NODE_SPECS, lambda: self.settings,
+                     lambda c: setattr(self, "settings", c))
         if translator is None:
             self.translator_config = declare_config(self, translator_config_cls(), TRANSLATOR_SPECS)
             from ..translation import Translator
