@@ -47,7 +47,7 @@ STAY = (("stay {prep}", "staying {prep}"), ("remain {prep}", "remaining {prep}")
 
 #: sequencing connective between two clauses ("A, then B"); order-preserving only
 THEN = ("and then", "then", "after that", "and after that", "afterwards", "next", "and next",
-        "later", "and later", "subsequently", "and finally", "after which")
+        "later", "and later", "subsequently", "and finally")
 
 #: places you are "on" rather than "in" (the head noun of the referring expression)
 ON_NOUNS = frozenset({"floor", "level", "storey", "story", "table", "roof", "deck"})

@@ -1,0 +1,174 @@
+"""The rules paraphraser keeps meaning: hand-checked readings of its outputs.
+
+The oracles below read an English command the way a person would (which
+place is reached first, which one is avoided); they know nothing of the
+paraphraser's templates, so a template that flips an order fails here.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from nl2ltl_ros.domain import load_domain
+from nl2ltl_ros.ltl import equivalent, parse_infix
+from nl2ltl_ros.synthesis import backtranslate
+from nl2ltl_ros.synthesis.paraphrase.rules import RulesConfig, RulesParaphraser
+
+COLOURS = ("blue", "green", "red", "yellow", "purple", "orange")
+NEGATIONS = {"avoid", "avoiding", "not", "never", "without", "away", "out", "clear", "don't", "no"}
+
+
+def _paraphrases(domain, text: str, n: int = 60, seeds=range(4), noise: float = 0.0):
+    """Paraphrases whose AP mentions are collapsed to one colour word each."""
+    f = parse_infix(text)
+    out = []
+    for seed in seeds:
+        para = RulesParaphraser(domain, RulesConfig(seed=seed, noise=noise))
+        out += [type(p)(_collapse(domain, p.text), p.formula)
+                for p in para.paraphrase(backtranslate(f, domain), f, n)]
+    assert len(out) >= n, "the paraphraser should find plenty of distinct outputs"
+    return f, out
+
+
+def _collapse(domain, text: str) -> str:
+    """Replace every referring expression of a coloured AP by its colour word."""
+    mentions = []
+    for ap in domain.aps:
+        colour = next((c for c in COLOURS if c in ap.name), None)
+        if colour:
+            mentions += [(d, colour) for d in ap.descriptions + ap.actions]
+    for phrase, colour in sorted(mentions, key=lambda m: -len(m[0])):
+        text = f" {text} ".replace(f" {phrase} ", f" {colour} ").strip()
+    return text
+
+
+def _pos(words: list[str], colour: str) -> int:
+    return words.index(colour)
+
+
+def _first_reached(sentence: str, x: str, y: str) -> str:
+    """Which of colours x, y the command says to reach first."""
+    w = sentence.replace(",", " , ").split()
+
+    def named_after(i: int):
+        later = [c for c in (x, y) if c in w[i + 1:]]
+        return min(later, key=lambda c: w.index(c, i + 1)) if later else None
+
+    # "go to Y via X", "go through X to Y", "by way of X": the marker's object comes first
+    for i, t in enumerate(w):
+        if t in ("via", "through") or (t == "of" and i > 0 and w[i - 1] == "way"):
+            if named_after(i):
+                return named_after(i)
+    # "before B", "after A", "once you reach A": the clause names the later / earlier place
+    for i, t in enumerate(w):
+        if t in ("before", "after", "once") and w[i + 1:i + 2] != ["that"]:
+            c = named_after(i)
+            if c is not None:
+                return (y if c == x else x) if t == "before" else c
+    if "but" in w and "first" in w[w.index("but"):]:  # "go to Y , but go to X first"
+        return named_after(w.index("but"))
+    return x if w.index(x) < w.index(y) else y
+
+
+def test_the_order_oracle_reads_hand_written_commands():
+    assert _first_reached("go to the blue room , then the red room", "blue", "red") == "blue"
+    assert _first_reached("go to the red room via the blue room", "blue", "red") == "blue"
+    assert _first_reached("before going to the red room , visit the blue room", "blue", "red") == "blue"
+    assert _first_reached("visit the blue room before going to the red room", "blue", "red") == "blue"
+    assert _first_reached("go to the red room after visiting the blue room", "blue", "red") == "blue"
+    assert _first_reached("go to the red room , but go to the blue room first", "blue", "red") == "blue"
+    assert _first_reached("go to the red room , then the blue room", "blue", "red") == "red"
+    assert _first_reached("visit the red room before the blue room", "blue", "red") == "red"
+
+
+@pytest.mark.parametrize("domain_name,text,first,second", [
+    ("drone", "F(blue_room & F green_room)", "blue", "green"),
+    ("drone", "F(orange_room & F red_room)", "orange", "red"),
+    ("cleanup", "F(yellow_room & F blue_room)", "yellow", "blue"),
+])
+def test_sequence_paraphrases_never_flip_the_order(domain_name, text, first, second):
+    dom = load_domain(domain_name)
+    f, outs = _paraphrases(dom, text)
+    for p in outs:
+        assert p.formula == f
+        assert _first_reached(p.text, first, second) == first, p.text
+
+
+def _negated(sentence: str, colour: str, window: int = 5) -> bool:
+    w = sentence.replace(",", " , ").split()
+    i = w.index(colour)
+    return any(t in NEGATIONS for t in w[max(0, i - window): i])
+
+
+def test_collapse_and_negation_oracles_on_hand_written_commands():
+    dom = load_domain("drone")
+    s = _collapse(dom, "go to the room painted red without entering the green area")
+    assert s == "go to red without entering green"
+    assert _negated(s, "green") and not _negated(s, "red", window=2)
+    assert not _negated(_collapse(dom, "go to the green room , then the red room"), "green")
+
+
+@pytest.mark.parametrize("domain_name,text,goal,avoided", [
+    ("drone", "!purple_room U blue_room", "blue", "purple"),
+    ("drone", "F(red_room & !green_room)", "red", "green"),
+    ("cleanup", "F green_room & G !yellow_room", "green", "yellow"),
+])
+def test_avoided_place_is_always_negated_and_the_goal_never(domain_name, text, goal, avoided):
+    dom = load_domain(domain_name)
+    f, outs = _paraphrases(dom, text)
+    for p in outs:
+        assert p.formula == f
+        assert _negated(p.text, avoided, window=6), p.text
+        assert not _negated(p.text, goal, window=2), p.text
+
+
+def test_stay_within_keeps_the_region_as_the_one_not_left():
+    dom = load_domain("drone")
+    f, outs = _paraphrases(dom, "F landmark_1 & G blue_room")
+    stay_words = {"stay", "remain", "staying", "remaining", "keep", "keeping", "leave", "leaving", "within", "inside"}
+    for p in outs:
+        w = p.text.split()
+        i = w.index("blue")
+        assert stay_words & set(w[max(0, i - 4): i]), p.text
+        assert not _negated(p.text, "blue", window=2) or "leave" in w or "leaving" in w, p.text
+
+
+def test_either_reordering_relabels_with_an_equivalent_formula_in_mention_order():
+    dom = load_domain("cleanup")
+    f, outs = _paraphrases(dom, "F((blue_room | red_room) & F yellow_room)")
+    swapped = 0
+    for p in outs:
+        assert p.formula in dom.formula_set
+        assert equivalent(p.formula, f)
+        left, right = p.formula.operand.left.left.name, p.formula.operand.left.right.name
+        w = p.text.split()
+        assert w.index(left.split("_")[0]) < w.index(right.split("_")[0]), p.text
+        swapped += p.formula != f
+    assert 0 < swapped < len(outs)  # both mention orders occur
+
+
+@pytest.mark.parametrize("domain_name", ["drone", "cleanup", "pick"])
+def test_noise_never_touches_the_words_that_tell_aps_apart(domain_name):
+    dom = load_domain(domain_name)
+    para = RulesParaphraser(dom, RulesConfig(seed=3, noise=1.0))
+    for f in dom.formulas[:: max(1, len(dom.formulas) // 25)]:
+        source = backtranslate(f, dom)
+        wanted = {c for c in COLOURS if c in source}
+        for p in para.paraphrase(source, f, 10):
+            got = {c for c in COLOURS if c in p.text.split()}
+            assert got == wanted, (source, p.text)
+
+
+def test_paraphrases_are_deterministic_under_a_seed_and_vary_across_seeds():
+    dom = load_domain("drone")
+    f = parse_infix("F(blue_room & F green_room)")
+    src = backtranslate(f, dom)
+    run = lambda seed: [p.text for p in RulesParaphraser(dom, RulesConfig(seed=seed)).paraphrase(src, f, 10)]  # noqa: E731
+    assert run(1) == run(1)
+    assert run(1) != run(2)
+    assert len(set(run(1))) == 10 and src not in run(1)
+
+
+def test_bad_rules_config_is_a_clear_error():
+    with pytest.raises(ValueError, match="noise"):
+        RulesConfig(noise=1.5)
