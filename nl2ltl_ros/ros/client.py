@@ -42,9 +42,10 @@ class Answer:
         return self.translation is not None and self.translation.get("status") == "ok"
 
     def done(self, plan: bool = True) -> bool:
+        """The formula arrived (and, with ``plan``, the planner's status: it answers every id)."""
         if self.translation is None:
             return False
-        return not plan or not self.needs_plan or self.status is not None
+        return not plan or self.status is not None
 
 
 class CommandClient(Node):
@@ -61,11 +62,11 @@ class CommandClient(Node):
         self.create_subscription(Path, "plan", self._on_path, result_reader_qos(depth=16))
 
     # --- sending --------------------------------------------------------------------------------
-    def wait_for_nodes(self, timeout: float = 10.0, planner: bool = True) -> bool:
+    def wait_for_nodes(self, timeout: float = 10.0, planner: bool = True, translator: bool = True) -> bool:
         """Until a translator listens on ``command`` (and a planner publishes ``plan_status``)."""
         end = time.monotonic() + timeout
         while time.monotonic() < end:
-            ok = self._pub.get_subscription_count() > 0
+            ok = self._pub.get_subscription_count() > 0 or not translator
             if planner:
                 ok = ok and self.count_publishers("plan_status") > 0
             if ok:

@@ -182,6 +182,7 @@ class LtlRequest:
     command: str = ""
     status: str = "ok"
     error: Optional[str] = None
+    confidence: Optional[float] = None
 
 
 def parse_ltl(data: str, *, max_chars: int = 5000) -> LtlRequest:
@@ -197,7 +198,8 @@ def parse_ltl(data: str, *, max_chars: int = 5000) -> LtlRequest:
     except json.JSONDecodeError as e:
         raise PayloadError(f"malformed JSON translation: {e.msg} at position {e.pos}") from None
     validate(payload, "translation")
-    return LtlRequest(payload["id"], payload["ltl"], payload["command"], payload["status"], payload["error"])
+    return LtlRequest(payload["id"], payload["ltl"], payload["command"], payload["status"], payload["error"],
+                      payload["confidence"])
 
 
 # --- plan_status --------------------------------------------------------------------------------

@@ -134,9 +134,12 @@ class PlannerNode(Node):
             self._answer(m.plan_error_payload(e.id, e.reason))
             return
         if req.status != "ok":
-            why = req.error or "no formula"
-            self._answer(m.plan_error_payload(req.id, f"nothing to plan: translation status {req.status} ({why})",
-                                              ltl=req.ltl, command=req.command))
+            if req.status == "clarify":
+                conf = "?" if req.confidence is None else f"{req.confidence:.2f}"
+                why = f"translator not confident (confidence {conf}), best guess {req.ltl or '-'}; please rephrase"
+            else:
+                why = f"translation failed: {req.error or 'no formula'}"
+            self._answer(m.plan_error_payload(req.id, f"nothing to plan: {why}", ltl=req.ltl, command=req.command))
             return
         with self._lock:
             full = len(self._queue) >= self.settings.queue_size

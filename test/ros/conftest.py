@@ -38,7 +38,8 @@ def session_factory():
         kw.pop("real_planner", None)
         s = Session(**kw).start()
         made.append(s)
-        assert s.client is None or s.client.wait_for_nodes(10.0, planner="planner" in nodes)
+        assert s.client is None or s.client.wait_for_nodes(10.0, planner="planner" in nodes,
+                                                                   translator="translator" in nodes)
         return s
 
     yield make

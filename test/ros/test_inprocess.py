@@ -1,0 +1,126 @@
+"""Both nodes and a client over real DDS (loopback), one isolated rclpy.Context per test."""
+
+from __future__ import annotations
+
+import json
+import time
+
+import numpy as np
+import pytest
+from conftest import write_params
+from fakes import FakePlanner, FakeTranslator
+
+from nl2ltl_ros.ltl import evaluate, from_spot
+from nl2ltl_ros.ros import messages as m
+from nl2ltl_ros.ros.convert import path_positions
+
+pytestmark = pytest.mark.ros
+
+
+def _satisfies(ltl: str, path, world, loop_index: int) -> bool:
+    import spot
+
+    f = from_spot(spot.formula(ltl))
+    trace = world.valuations(path_positions(path)[:-1])  # knots 0..T-1; T repeats loop_index
+    return evaluate(f, trace, loop_start=loop_index)
+
+
+def test_command_to_formula_to_path_with_fakes(session_factory):
+    s = session_factory()
+    i = s.client.send("swing by landmark 1 before ending up in the red room")
+    a = s.client.wait(i, 10)
+    assert m.schema_errors(a.translation, "translation") == []
+    assert a.translation["status"] == "ok" and a.translation["ltl"] == "F(landmark_1 & Fred_room)"
+    assert m.schema_errors(a.status, "plan_status") == [] and a.status["status"] == "optimal"
+    assert a.path.header.frame_id == "map" and len(a.path.poses) == a.status["horizon"] + 1
+    stamps = [p.header.stamp.sec + p.header.stamp.nanosec * 1e-9 for p in a.path.poses]
+    assert np.allclose(np.diff(stamps), a.status["dt"], atol=1e-6)
+    assert _satisfies(a.translation["ltl"], a.path, s.planner_node.world, a.status["loop_index"])
+
+
+def test_real_planner_path_satisfies_the_formula(session_factory, tmp_path):
+    params = write_params(tmp_path / "p.yaml", "planner_node", horizon=16, time_limit=10.0)
+    s = session_factory(planner_params=str(params), real_planner=True)
+    i = s.client.send("swing by landmark 1 before ending up in the red room")
+    a = s.client.wait(i, 60)
+    assert a.status["status"] in ("optimal", "feasible"), a.status
+    assert a.status["verified"] and a.path is not None
+    p = path_positions(a.path)
+    o = a.path.poses[3].pose.orientation
+    assert abs(o.x ** 2 + o.y ** 2 + o.z ** 2 + o.w ** 2 - 1) < 1e-9
+    assert _satisfies(a.translation["ltl"], a.path, s.planner_node.world, a.status["loop_index"])
+    assert s.planner_node.world.regions["landmark_1"].contains(p).any()
+
+
+def test_real_tiny_translator_in_process(session_factory, tiny_model):
+    from nl2ltl_ros.translation import Translator, TranslatorConfig
+
+    tr = Translator.load(tiny_model, TranslatorConfig(confidence_threshold=0.0))
+    s = session_factory(translator=tr, planner=FakePlanner())
+    i = s.client.send("go to the blue room")
+    a = s.client.wait(i, 30)
+    assert a.translation["status"] == "ok" and a.translation["ltl"]
+    assert m.schema_errors(a.translation, "translation") == []
+    assert a.status is not None
+
+
+def test_late_subscriber_gets_the_latched_results(session_factory):
+    s = session_factory()
+    i = s.client.send("visit the blue room")
+    assert s.client.wait(i, 10).path is not None
+    from nl2ltl_ros.ros.client import CommandClient
+
+    late = CommandClient(node_name="late", context=s.context)
+    s.executor.add_node(late)
+    try:
+        a = late.wait(i, 5)
+        assert a.translation and a.translation["id"] == i
+        assert a.status and a.status["id"] == i and a.path is not None
+    finally:
+        s.executor.remove_node(late)
+        late.destroy_node()
+
+
+def test_regions_are_latched_markers(session_factory):
+    from visualization_msgs.msg import Marker, MarkerArray
+
+    from nl2ltl_ros.ros.qos import result_reader_qos
+
+    s = session_factory()
+    got = []
+    sub = s.client.create_subscription(MarkerArray, "regions", got.append, result_reader_qos(depth=1))
+    end = time.monotonic() + 5
+    while not got and time.monotonic() < end:
+        time.sleep(0.05)
+    s.client.destroy_subscription(sub)
+    cubes = [mk for mk in got[0].markers if mk.type == Marker.CUBE]
+    labels = {mk.text for mk in got[0].markers if mk.type == Marker.TEXT_VIEW_FACING}
+    assert len(cubes) == len(s.planner_node.world.regions) and "red_room" in labels
+
+
+def test_node_stays_responsive_while_planning(session_factory):
+    s = session_factory(planner=FakePlanner(delay=3.0))
+    slow = s.client.send("visit the blue room")
+    time.sleep(0.3)  # the planner is now busy in its work group
+    t0 = time.monotonic()
+    s.client.send_raw('{"id": "bad-1", "command": ""}')
+    a = s.client.wait("bad-1", 2.0)
+    assert a.status and a.status["status"] == "error", "error answer must not wait for the MILP"
+    assert time.monotonic() - t0 < 1.5
+    assert s.client.wait(slow, 10).status["status"] == "optimal"
+
+
+def test_bare_formula_on_ltl_is_planned(session_factory):
+    from std_msgs.msg import String
+
+    from nl2ltl_ros.ros.qos import latched_qos
+
+    s = session_factory(nodes=("planner",))
+    pub = s.client.create_publisher(String, "ltl", latched_qos())
+    pub.publish(String(data="F ( blue_room )"))
+    end = time.monotonic() + 5
+    while time.monotonic() < end and not any(a.status for a in s.client.answers.values()):
+        time.sleep(0.05)
+    st = [a.status for a in s.client.answers.values() if a.status]
+    assert st and st[0]["status"] == "optimal" and st[0]["ltl"] == "F ( blue_room )"
+    assert json.loads(json.dumps(st[0])) == st[0]
