@@ -41,7 +41,6 @@ import numpy as np
 from ..ltl.ast import Atom, Binary, Constant, Formula, Unary
 from ..ltl.grammar import Op
 from .config import PlannerConfig
-from .dynamics import discretize
 from .world import Region, World
 
 
@@ -101,38 +100,62 @@ class _Builder:
 
     # -- dynamics and lasso --------------------------------------------------
     def _dynamics(self, x0: np.ndarray) -> None:
+        """Knots, inputs, limits, lasso and the L1 objective.
+
+        The attitude channel is decoupled from position and from every AP, so
+        when the start is level and at rest (θ = θ̇ = 0) the optimum keeps it at
+        0 and only the translational 6D part enters the MILP (attitude rows are
+        constant zeros).  Otherwise all 12 states are optimised.
+        """
         o, c, T = self.opti, self.c, self.T
-        a, b = discretize(c.dt)
-        X, U = o.variable(12, T + 1), o.variable(6, T)
-        o.subject_to(X[:, 0] == x0)
-        o.subject_to(ca.vec(X[:, 1:]) == ca.vec(ca.mtimes(a, X[:, :T]) + ca.mtimes(b, U)))
-        P, V = X[0:3, :], X[6:9, :]
+        full = bool(np.any(x0[3:6]) or np.any(x0[9:12]))
+        ch = [0, 1, 2, 3, 4, 5] if full else [0, 1, 2]  # configuration coordinates optimised
+        nq = len(ch)
+        Q, DQ, W = o.variable(nq, T + 1), o.variable(nq, T + 1), o.variable(nq, T)
+        zeros = lambda n: ca.DM.zeros(3, n)  # noqa: E731
+        if full:
+            X = ca.vertcat(Q, DQ)
+            U = W
+        else:
+            X = ca.vertcat(Q, zeros(T + 1), DQ, zeros(T + 1))
+            U = ca.vertcat(W, zeros(T))
+        q0 = np.concatenate([x0[ch], x0[[6 + i for i in ch]]])
+        o.subject_to(ca.vertcat(Q[:, 0], DQ[:, 0]) == q0)
+        o.subject_to(ca.vec(Q[:, 1:]) == ca.vec(Q[:, :T] + c.dt * DQ[:, :T] + 0.5 * c.dt ** 2 * W))
+        o.subject_to(ca.vec(DQ[:, 1:]) == ca.vec(DQ[:, :T] + c.dt * W))
+        P, V = Q[0:3, :], DQ[0:3, :]
         self.P, self.P1, self.P2 = P[:, :T], P[:, :T] + 0.5 * c.dt * V[:, :T], P[:, 1:]
         lo, hi = ca.repmat(ca.DM(self.lo), 1, T), ca.repmat(ca.DM(self.hi), 1, T)
         o.subject_to(o.bounded(ca.vec(lo), ca.vec(P[:, 1:]), ca.vec(hi)))
         o.subject_to(o.bounded(ca.vec(lo), ca.vec(self.P1), ca.vec(hi)))
-        th, om = X[3:6, :], X[9:12, :]
-        o.subject_to(o.bounded(-c.max_attitude, ca.vec(th[:, 1:]), c.max_attitude))
-        o.subject_to(o.bounded(-c.max_attitude, ca.vec(th[:, :T] + 0.5 * c.dt * om[:, :T]), c.max_attitude))
         o.subject_to(o.bounded(-c.max_velocity, ca.vec(V[:, 1:]), c.max_velocity))
-        o.subject_to(o.bounded(-c.max_attitude_rate, ca.vec(om[:, 1:]), c.max_attitude_rate))
-        o.subject_to(o.bounded(-c.max_acceleration, ca.vec(U[0:3, :]), c.max_acceleration))
-        o.subject_to(o.bounded(-c.max_attitude_accel, ca.vec(U[3:6, :]), c.max_attitude_accel))
+        o.subject_to(o.bounded(-c.max_acceleration, ca.vec(W[0:3, :]), c.max_acceleration))
+        ranges = [self.hi - self.lo]
+        vel_ranges = [[2 * c.max_velocity] * 3]
+        if full:
+            th, om = Q[3:6, :], DQ[3:6, :]
+            o.subject_to(o.bounded(-c.max_attitude, ca.vec(th[:, 1:]), c.max_attitude))
+            o.subject_to(o.bounded(-c.max_attitude, ca.vec(th[:, :T] + 0.5 * c.dt * om[:, :T]), c.max_attitude))
+            o.subject_to(o.bounded(-c.max_attitude_rate, ca.vec(om[:, 1:]), c.max_attitude_rate))
+            o.subject_to(o.bounded(-c.max_attitude_accel, ca.vec(W[3:6, :]), c.max_attitude_accel))
+            ranges.append([2 * c.max_attitude] * 3)
+            vel_ranges.append([2 * c.max_attitude_rate] * 3)
+        Z = ca.vertcat(Q, DQ)
         if self.hover:
             lam = ca.DM.zeros(T)
             lam[T - 1] = 1
+            o.subject_to(Z[:, T] == Z[:, T - 1])
         else:
             lam = self.binary(T)
             o.subject_to(ca.sum1(lam) == 1)
-        mx = np.concatenate([self.hi - self.lo, [2 * c.max_attitude] * 3,
-                             [2 * c.max_velocity] * 3, [2 * c.max_attitude_rate] * 3])
-        gap = ca.repmat(X[:, T], 1, T) - X[:, :T]
-        slack = ca.mtimes(ca.DM(mx), (1 - lam).T)
-        o.subject_to(ca.vec(gap) <= ca.vec(slack))
-        o.subject_to(ca.vec(gap) >= -ca.vec(slack))
-        S = o.variable(6, T)
-        o.subject_to(ca.vec(S) >= ca.vec(U))
-        o.subject_to(ca.vec(S) >= -ca.vec(U))
+            mx = np.concatenate(ranges + vel_ranges)
+            gap = ca.repmat(Z[:, T], 1, T) - Z[:, :T]
+            slack = ca.mtimes(ca.DM(mx), (1 - lam).T)
+            o.subject_to(ca.vec(gap) <= ca.vec(slack))
+            o.subject_to(ca.vec(gap) >= -ca.vec(slack))
+        S = o.variable(nq, T)
+        o.subject_to(ca.vec(S) >= ca.vec(W))
+        o.subject_to(ca.vec(S) >= -ca.vec(W))
         self.X, self.U, self.lam = X, U, lam
         self.objective = c.dt * ca.sum1(ca.sum2(S))
         o.minimize(self.objective)
@@ -285,6 +308,13 @@ def build(formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarray, ho
     b = _Builder(formula, world, cfg, np.asarray(x0, float), hover)
     for obs in world.obstacles:
         b.obstacle(obs)
+    x0 = np.asarray(x0, float)
+    if hover and not np.any(x0[6:]):  # a valid cut on the objective (see .bounds)
+        from .bounds import effort_lower_bound
+
+        lb = effort_lower_bound(formula, world, x0[:3], b.T, cfg.dt, cfg.margin)
+        if lb > 0:
+            b.opti.subject_to(b.objective >= lb * (1 - 1e-6))
     root = b.enc(formula)
     if isinstance(root, ca.DM):
         if float(root[0]) < 0.5:

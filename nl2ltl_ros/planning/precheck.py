@@ -6,13 +6,18 @@
    ``prog(G a) = prog(a) ∧ X G a``, ``prog(a U b) = prog(b) ∨ (prog(a) ∧ X(a U b))``,
    ``prog(X a) = X a``, with constant folding.  If it folds to ``false`` no
    trace starting at the start position satisfies φ.
-2. **Realizability.**  For top-level conjuncts ``G β`` (β propositional) the
+2. **Realizability and connectivity.**  For top-level conjuncts ``G β`` (β propositional) the
    invariant ``I = ∧β``, and for each propositional target ``χ`` that a
    top-level ``F`` needs (``F χ``, or the propositional conjuncts of ``F(χ ∧ …)``,
    recursively; also ``b`` of a top-level ``a U b``), some point of the map must satisfy ``χ ∧ I`` with margin.  With
    axis-aligned boxes this is exact: every valuation a point can have (ε away
    from all faces) is the valuation of the centre of some cell of the grid
-   spanned by all box coordinates, so only those centres are tested.
+   spanned by all box coordinates, so only those centres are tested.  The
+   target must also be reachable from the start through ``I``-cells, and for a
+   top-level ``a U b`` (propositional) some ``b`` cell must touch the
+   connected set of ``a``-cells holding the start: a continuous path cannot
+   jump over what lies between (e.g. ``!second_floor U landmark_2`` with the
+   landmark inside the second floor).
 """
 
 from __future__ import annotations
@@ -102,29 +107,63 @@ def _conj(fs: list[Formula]) -> Formula:
     return out
 
 
-def cell_valuations(world: World, margin: float, names=None) -> Optional[list[frozenset]]:
-    """Distinct valuations of the regions ``names`` (default all) realizable ε-robustly
-    in the free map; None unless those regions and the obstacles are all boxes."""
-    names = list(world.regions) if names is None else sorted(names)
-    regions = [world.regions[n] for n in names] + list(world.obstacles)
-    if not all(r.is_box for r in regions):
-        return None
-    boxes = [r.box for r in regions]
-    axes = []
-    for i in range(3):
-        cuts = {world.lower[i], world.upper[i]}
-        cuts |= {float(np.clip(b[j][i], world.lower[i], world.upper[i])) for b in boxes for j in (0, 1)}
-        c = np.array(sorted(cuts))
-        mids = 0.5 * (c[1:] + c[:-1])
-        axes.append(mids[np.diff(c) > 2 * margin])
-    pts = np.array(list(product(*axes)))
-    if len(pts) == 0:
-        return []
-    free = np.ones(len(pts), bool)
-    for o in world.obstacles:
-        free &= ~o.contains(pts)
-    sub = World(world.name, world.lower, world.upper, {n: world.regions[n] for n in names})
-    return sorted(set(sub.valuations(pts[free])), key=sorted)
+class CellGraph:
+    """The grid of cells cut by all box coordinates (boxes only), for the regions ``names``.
+
+    Inside a cell no box face is crossed, so its centre's valuation is the
+    valuation of the whole open cell.  Cells touching (26-neighbourhood, so a
+    path through an edge or a corner is never missed) are linked; obstacle cells
+    are removed.  Used only to *prove* unsatisfiability, so it errs permissive.
+    """
+
+    def __init__(self, world: World, names) -> None:
+        self.names = sorted(names)
+        regions = [world.regions[n] for n in self.names] + list(world.obstacles)
+        self.ok = all(r.is_box for r in regions)
+        if not self.ok:
+            return
+        boxes = [r.box for r in regions]
+        self.cuts = []
+        for i in range(3):
+            c = {world.lower[i], world.upper[i]}
+            c |= {float(np.clip(b[j][i], world.lower[i], world.upper[i])) for b in boxes for j in (0, 1)}
+            self.cuts.append(np.array(sorted(c)))
+        mids = [0.5 * (c[1:] + c[:-1]) for c in self.cuts]
+        self.shape = tuple(len(m) for m in mids)
+        pts = np.stack(np.meshgrid(*mids, indexing="ij"), axis=-1).reshape(-1, 3)
+        free = np.ones(len(pts), bool)
+        for o in world.obstacles:
+            free &= ~o.contains(pts)
+        self.free = free.reshape(self.shape)
+        sub = World(world.name, world.lower, world.upper, {n: world.regions[n] for n in self.names})
+        self.vals = sub.valuations(pts)
+
+    def mask(self, f: Formula) -> np.ndarray:
+        cache: dict = {}
+        out = [cache.setdefault(v, evaluate(f, [v])) if v not in cache else cache[v] for v in self.vals]
+        return np.array(out, bool).reshape(self.shape) & self.free
+
+    def start_cells(self, p: np.ndarray) -> np.ndarray:
+        m = np.zeros(self.shape, bool)
+        idx = [np.flatnonzero((c[:-1] <= p[i] + 1e-9) & (c[1:] >= p[i] - 1e-9)) for i, c in enumerate(self.cuts)]
+        for ijk in product(*idx):
+            m[ijk] = True
+        return m
+
+    def reachable(self, start: np.ndarray, through: np.ndarray, goal: np.ndarray) -> bool:
+        """Is a ``goal`` cell in or next to the ``through``-component holding a start cell?"""
+        from scipy.ndimage import binary_dilation, label
+
+        conn = np.ones((3, 3, 3), bool)
+        if np.any(start & goal):
+            return True
+        labels, _ = label(through, structure=conn)
+        ids = np.unique(labels[start & through])
+        ids = ids[ids > 0]
+        if len(ids) == 0:
+            return True  # start on no usable cell: cannot conclude, stay permissive
+        comp = np.isin(labels, ids)
+        return bool(np.any(binary_dilation(comp, structure=conn) & goal))
 
 
 def unsatisfiable_reason(formula: Formula, world: World, start_pos: np.ndarray, margin: float) -> Optional[str]:
@@ -134,13 +173,16 @@ def unsatisfiable_reason(formula: Formula, world: World, start_pos: np.ndarray, 
         where = ", ".join(sorted(w0)) or "no region"
         return (f"cannot hold at the start {np.round(start_pos, 3).tolist()} (in {where}): "
                 f"the formula already fails at step 0")
-    vals = cell_valuations(world, margin, atoms(formula))
-    if vals is None:
+    g = CellGraph(world, atoms(formula))
+    if not g.ok:
         return None
     inv = _conj([c.operand for c in conjuncts(formula)
                  if isinstance(c, Unary) and c.op is Op.GLOBALLY and is_propositional(c.operand)])
-    if not any(evaluate(inv, [v]) for v in vals):
+    inside = g.mask(inv)
+    if not inside.any():
         return f"no point of world {world.name} satisfies the invariant {inv!r}"
+    starts = g.start_cells(np.asarray(start_pos, float))
+    extra = f" while {inv!r} always holds" if inv != TRUE else ""
     for c in conjuncts(formula):
         targets = []
         if isinstance(c, Unary) and c.op is Op.FINALLY:
@@ -148,7 +190,15 @@ def unsatisfiable_reason(formula: Formula, world: World, start_pos: np.ndarray, 
         elif isinstance(c, Binary) and c.op is Op.UNTIL:
             targets = _targets(c.right)
         for t in targets:
-            if not any(evaluate(_and(t, inv), [v]) for v in vals):
-                extra = f" while {inv!r} always holds" if inv != TRUE else ""
+            goal = g.mask(_and(t, inv))
+            if not goal.any():
                 return f"no point of world {world.name} satisfies {t!r}{extra}"
+            if not g.reachable(starts, inside, goal):
+                return f"no path from the start reaches {t!r}{extra}"
+        if (isinstance(c, Binary) and c.op is Op.UNTIL and is_propositional(c.left)
+                and is_propositional(c.right) and not evaluate(c.right, [w0])):
+            through = g.mask(_and(c.left, inv))
+            if not g.reachable(starts, through, g.mask(_and(c.right, inv))):
+                return (f"every continuous path from the start to {c.right!r} leaves the set where "
+                        f"{c.left!r} holds before arriving")
     return None

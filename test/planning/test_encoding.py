@@ -11,6 +11,7 @@ from nl2ltl_ros.planning import Planner, PlanStatus
 from nl2ltl_ros.planning.dynamics import start_state
 from nl2ltl_ros.planning.encoding import build, polarity
 from nl2ltl_ros.planning.solve import Outcome, solve
+from nl2ltl_ros.planning.verify import verify_plan
 
 from planning_helpers import corridor, small_config
 
@@ -71,12 +72,22 @@ def test_unsatisfiable_formulas_are_proven_infeasible_by_the_solver(text):
 
 def test_wall_is_not_jumped_between_knots():
     """``! w U b`` without the Bezier segment constraints: knots can hop over the
-    1 m wall in one 1 s step; the dense verifier must catch it."""
-    w, r = plan("! w U b", horizon=10, segment_constraints=False)
-    assert r.status is PlanStatus.ERROR and not r.verified
-    assert any("corner cutting" in v for v in r.violations)
-    w2, r2 = plan("! w U b", horizon=10)
-    assert r2.status is PlanStatus.INFEASIBLE
+    1 m wall in one 1 s step; the dense verifier must catch it.  With them the
+    solver proves it impossible, and the planner's pre-check says why."""
+    w = corridor()
+    f = parse_infix("! w U b")
+    cfg = small_config(segment_constraints=False)
+    x0 = start_state(w.start)
+    out = solve(build(f, w, cfg, x0, hover=True), cfg, cfg.time_limit)
+    assert out.outcome in (Outcome.OPTIMAL, Outcome.FEASIBLE)
+    states, inputs = out.X.T, out.U.T
+    assert evaluate(f, w.valuations(states[:-1, :3]), loop_start=cfg.horizon - 1)  # knots look fine
+    violations = verify_plan(f, w, cfg, states, inputs, cfg.horizon - 1, x0)
+    assert any("corner cutting" in v for v in violations)
+    with_segments = solve(build(f, w, small_config(), x0, hover=True), cfg, cfg.time_limit)
+    assert with_segments.outcome is Outcome.INFEASIBLE
+    _, r = plan("! w U b")
+    assert r.status is PlanStatus.INFEASIBLE and "path" in r.reason
 
 
 def test_binaries_grow_linearly_with_horizon():
