@@ -1,0 +1,168 @@
+"""Reproduce Table I of Pan, Chou & Berenson (ICRA 2023) with the embedded CPU model.
+
+For each domain: train on the paper's synthetic corpus (syn-aug) with raw and
+canonical labels, evaluate on golden-dev with trie decoding, and run the
+ablations (no constrained decoding; no augmentation = syn.jsonl) and, with
+``--stages golden``, the golden regime (k-fold on golden-dev, grouped so no
+utterance is in both train and test).  Results are written after every job to
+benchmarks/results/translator/table1.{json,md}; trained models are cached under
+--models-dir and reused when their training data and settings match.
+
+    python benchmarks/table1.py                       # synthetic + ablations, all domains
+    python benchmarks/table1.py --stages golden --folds 3 --domains pick cleanup
+
+Note: the paper evaluates on the full golden sets; golden-dev is a fixed ~20%
+sample of them, so numbers are comparable but not identical in sample.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import random
+import sys
+import time
+from pathlib import Path
+
+os.environ.setdefault("HF_HUB_OFFLINE", "1")
+REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO))
+
+from nl2ltl_ros.translation import TrainConfig, evaluate_model, train  # noqa: E402
+from nl2ltl_ros.translation.manifest import Manifest, file_sha256  # noqa: E402
+
+DOMAINS = ("drone", "cleanup", "pick")
+# Paper Table I (BART-large), exact match %, drone / cleanup / pick.
+PAPER = {
+    "golden-raw": (90.78, 97.84, 95.97), "golden-canonical": (90.56, 97.81, 95.70),
+    "syn-aug-raw-trie": (69.39, 78.00, 81.45), "syn-aug-canonical-trie": (68.99, 77.90, 78.23),
+    "syn-aug-raw-none": (68.23, 76.26, 81.05), "syn-aug-canonical-none": (67.45, 72.06, 69.49),
+    "syn-raw-trie": (29.43, 52.51, 80.38), "syn-canonical-trie": (39.21, 53.16, 67.88),
+}
+ROW_NAMES = {
+    "golden-raw": "FT-Raw, golden k-fold", "golden-canonical": "FT-Canonical, golden k-fold",
+    "syn-aug-raw-trie": "FT-Raw, synthetic", "syn-aug-canonical-trie": "FT-Canonical, synthetic",
+    "syn-aug-raw-grammar": "FT-Raw, synthetic, grammar decoding",
+    "syn-aug-canonical-grammar": "FT-Canonical, synthetic, grammar decoding",
+    "syn-aug-raw-none": "FT-Raw-NoConstrainedDecoding", "syn-aug-canonical-none": "FT-Canonical-NoConstrainedDecoding",
+    "syn-raw-trie": "FT-Raw, synthetic, no augmentation", "syn-canonical-trie": "FT-Canonical, synthetic, no augmentation",
+}
+# Epochs per corpus size: small corpora need many passes, drone's 5900 rows few.
+EPOCHS = {("drone", "syn-aug"): 4, ("drone", "syn"): 15, ("cleanup", "syn-aug"): 15, ("cleanup", "syn"): 60,
+          ("pick", "syn-aug"): 60, ("pick", "syn"): 300, ("drone", "golden"): 8, ("cleanup", "golden"): 10,
+          ("pick", "golden"): 40}
+
+
+def trained(args, domain, corpus, labels, train_file, tag=None, epochs=None):
+    out = Path(args.models_dir) / f"{domain}-{tag or corpus}-{labels}"
+    epochs = (epochs or EPOCHS[(domain, corpus)]) * args.epoch_scale
+    try:
+        m = Manifest.read(out)
+        if m.data.get("sha256") == file_sha256(train_file) and m.training["config"]["epochs"] == str(epochs):
+            return out, m.training
+    except Exception:  # noqa: BLE001 - absent or stale: retrain
+        pass
+    res = train(TrainConfig(domain=domain, train_file=train_file, out_dir=out, labels=labels, epochs=epochs,
+                            seed=args.seed, learning_rate=args.lr, max_minutes=args.max_minutes))
+    return out, res.manifest.training
+
+
+def golden_folds(rows, k, seed):
+    """Folds of golden rows grouped by utterance (lowercased, whitespace-normalised)."""
+    groups: dict = {}
+    for r in rows:
+        groups.setdefault(" ".join(r["natural"].lower().split()), []).append(r)
+    keys = sorted(groups)
+    random.Random(seed).shuffle(keys)
+    folds = [[] for _ in range(k)]
+    for key in sorted(keys, key=lambda x: -len(groups[x])):  # largest groups first, to balance
+        min(folds, key=len).extend(groups[key])
+    return folds
+
+
+def save(results, path):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    (path.with_suffix(".json")).write_text(json.dumps(results, indent=2) + "\n")
+    lines = ["| row | train | drone | cleanup | pick | paper drone | paper cleanup | paper pick |", "|---|---|---|---|---|---|---|---|"]
+    for key, name in ROW_NAMES.items():
+        got = [results["rows"].get(key, {}).get(d) for d in DOMAINS]
+        if all(g is None for g in got):
+            continue
+        paper = PAPER.get(key, ("–",) * 3)
+        cells = [f"{100 * g['exact']:.1f}" if g else "–" for g in got]
+        train_on = "golden-dev k-fold" if key.startswith("golden") else key.split("-raw")[0].split("-canonical")[0]
+        lines.append(f"| {name} | {train_on} | " + " | ".join(cells) + " | " + " | ".join(str(p) for p in paper) + " |")
+    lines += ["", "Exact match % on golden-dev (paper: full golden set, BART-large on GPU). Training time per model:", ""]
+    for key, per in results["rows"].items():
+        for d, g in per.items():
+            lines.append(f"- {key} / {d}: semantic {100 * g['semantic']:.1f}%, top-5 {100 * g['top_k_accuracy']:.1f}%, "
+                         f"train {g.get('train_seconds', 0):.0f} s, {g.get('train_steps', '?')} steps, "
+                         f"eval {g['ms_per_command']} ms/cmd (batched)")
+    path.with_suffix(".md").write_text("\n".join(lines) + "\n")
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--datasets", type=Path, default=REPO.parent / "shared" / "datasets")
+    ap.add_argument("--domains", nargs="+", default=list(DOMAINS), choices=DOMAINS)
+    ap.add_argument("--stages", nargs="+", default=["synthetic", "ablations"], choices=["synthetic", "ablations", "golden"])
+    ap.add_argument("--labels", nargs="+", default=["raw", "canonical"])
+    ap.add_argument("--models-dir", type=Path, default=Path.home() / ".cache" / "nl2ltl_ros" / "table1")
+    ap.add_argument("--out", type=Path, default=REPO / "benchmarks" / "results" / "translator" / "table1")
+    ap.add_argument("--folds", type=int, default=5)
+    ap.add_argument("--epoch-scale", type=float, default=1.0)
+    ap.add_argument("--lr", type=float, default=1.5e-4)
+    ap.add_argument("--max-minutes", type=float, default=None, help="per-model training budget")
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args()
+
+    results = {"rows": {}, "settings": {k: str(v) for k, v in vars(args).items()}}
+    if args.out.with_suffix(".json").is_file():  # keep rows of earlier runs (other stages/domains)
+        results["rows"] = json.loads(args.out.with_suffix(".json").read_text()).get("rows", {})
+
+    def record(key, domain, m, training):
+        m = {k: v for k, v in m.items()}
+        m["train_seconds"], m["train_steps"] = training.get("seconds"), training.get("steps")
+        results["rows"].setdefault(key, {})[domain] = m
+        save(results, args.out)
+        print(f"{key:28s} {domain:8s} exact {100 * m['exact']:.2f}%  (paper {PAPER.get(key, ('-',) * 3)[DOMAINS.index(domain)]})", flush=True)
+
+    for domain in args.domains:
+        data = args.datasets / domain
+        dev = data / "golden-dev.jsonl"
+        for labels in args.labels:
+            if "synthetic" in args.stages or "ablations" in args.stages:
+                model, tinfo = trained(args, domain, "syn-aug", labels, data / "syn-aug.jsonl")
+                modes = (["trie"] if "synthetic" in args.stages else []) + (["none", "grammar"] if "ablations" in args.stages else [])
+                for mode in modes:
+                    record(f"syn-aug-{labels}-{mode}", domain, evaluate_model(model, dev, decoding=mode), tinfo)
+            if "ablations" in args.stages:
+                model, tinfo = trained(args, domain, "syn", labels, data / "syn.jsonl")
+                record(f"syn-{labels}-trie", domain, evaluate_model(model, dev, decoding="trie"), tinfo)
+            if "golden" in args.stages:
+                rows = [json.loads(x) for x in dev.read_text().splitlines() if x.strip()]
+                folds = golden_folds(rows, args.folds, args.seed)
+                tmp = Path(args.models_dir) / "folds"
+                tmp.mkdir(parents=True, exist_ok=True)
+                hits = n = sem = 0
+                secs = steps = 0
+                for i, test in enumerate(folds):
+                    tr_file, te_file = tmp / f"{domain}-train-{i}.jsonl", tmp / f"{domain}-test-{i}.jsonl"
+                    tr_file.write_text("".join(json.dumps(r) + "\n" for j, f in enumerate(folds) if j != i for r in f))
+                    te_file.write_text("".join(json.dumps(r) + "\n" for r in test))
+                    model, tinfo = trained(args, domain, "golden", labels, tr_file, tag=f"golden{i}of{args.folds}")
+                    m = evaluate_model(model, te_file, decoding="trie")
+                    hits += m["exact"] * m["n"]
+                    sem += m["semantic"] * m["n"]
+                    n += m["n"]
+                    secs += tinfo.get("seconds") or 0
+                    steps += tinfo.get("steps") or 0
+                pooled = {"exact": hits / n, "semantic": sem / n, "top_k_accuracy": float("nan"), "n": n,
+                          "folds": args.folds, "ms_per_command": m["ms_per_command"]}
+                record(f"golden-{labels}", domain, pooled, {"seconds": secs, "steps": steps})
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

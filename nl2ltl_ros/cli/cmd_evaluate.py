@@ -1,0 +1,41 @@
+"""``nl2ltl-ros evaluate``: accuracy of a trained translator on labelled data."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from .cmd_translate import add_decoding_arguments
+
+HELP = "exact/semantic/top-k accuracy of a trained model on a labelled JSON Lines file"
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    add_decoding_arguments(p)
+    p.add_argument("--data", required=True, type=Path, metavar="F.jsonl", help="rows with 'natural' and a gold formula")
+    p.add_argument("--limit", type=int, default=None, help="only the first N rows")
+    p.add_argument("--json", type=Path, default=None, metavar="OUT.json", help="also write the metrics as JSON")
+    p.add_argument("--markdown", type=Path, default=None, metavar="OUT.md", help="also write a markdown table")
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..translation import ModelLoadError, evaluate_model
+    from ..translation.evaluation import metrics_markdown
+
+    try:
+        m = evaluate_model(args.model, args.data, decoding=args.decoding, top_k=args.top_k,
+                           beam_size=args.beam_size, limit=args.limit)
+    except ModelLoadError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 1
+    except (ValueError, OSError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    if args.json:
+        args.json.write_text(json.dumps(m, indent=2) + "\n")
+    if args.markdown:
+        args.markdown.write_text(metrics_markdown(m))
+    print(metrics_markdown(m))
+    return 0

@@ -1,0 +1,53 @@
+"""``nl2ltl-ros train``: fine-tune a natural-language → LTL translator."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+HELP = "fine-tune a seq2seq translator (embedded MiniLM or any seq2seq model) on a JSON Lines corpus"
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--domain", required=True, help="drone, cleanup, pick, or a domain name from config/domains")
+    p.add_argument("--train", required=True, type=Path, metavar="FILE.jsonl", help="rows with 'natural' and 'canonical' or 'raw_ltl'")
+    p.add_argument("--out", required=True, type=Path, metavar="MODEL_DIR", help="where to save the model")
+    p.add_argument("--base-model", default="embedded", help="'embedded' (MiniLM, offline), a model folder or a hub id")
+    p.add_argument("--labels", choices=["raw", "canonical"], default="raw", help="decoder target syntax")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--max-steps", type=int, default=None, help="optimizer steps (overrides --epochs)")
+    g.add_argument("--epochs", type=float, default=None, help="passes over the corpus (default 10)")
+    p.add_argument("--max-minutes", type=float, default=None, help="stop cleanly after this much training time")
+    p.add_argument("--batch-size", type=int, default=32)
+    p.add_argument("--lr", type=float, default=None, help="learning rate (default 1e-4)")
+    p.add_argument("--decoder-layers", type=int, default=2, help="embedded model: decoder depth (1-6)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..domain import DomainError
+    from ..translation import ModelLoadError, TrainConfig, train
+
+    cfg = TrainConfig(domain=args.domain, train_file=args.train, out_dir=args.out, base_model=args.base_model,
+                      labels=args.labels, max_steps=args.max_steps, max_minutes=args.max_minutes,
+                      batch_size=args.batch_size, decoder_layers=args.decoder_layers, seed=args.seed,
+                      progress=not args.quiet)
+    if args.epochs is not None:
+        cfg.epochs = args.epochs
+    if args.lr is not None:
+        cfg.learning_rate = args.lr
+    try:
+        res = train(cfg)
+    except (ValueError, DomainError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    except ModelLoadError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 1
+    print(json.dumps({"status": res.status.value, "model_dir": str(res.model_dir), "steps": res.steps,
+                      "epochs": round(res.epochs, 2), "seconds": round(res.seconds, 1),
+                      "final_loss": res.final_loss, "examples": res.examples}, indent=2))
+    return 0

@@ -1,0 +1,101 @@
+"""Configuration of the translator: one dataclass per component.
+
+``TrainConfig`` drives :func:`nl2ltl_ros.translation.train`; ``TranslatorConfig``
+drives :class:`nl2ltl_ros.translation.Translator`.  CLI flags and ROS parameters
+fill these; ``validate`` turns bad values into a ``ValueError`` with a message
+that names the field, so every entry point reports the same error.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Optional
+
+
+class LabelType(str, enum.Enum):
+    """What the decoder is trained to write (paper §IV-B)."""
+
+    RAW = "raw"              # the dataset's own LTL syntax
+    CANONICAL = "canonical"  # the English-like canonical form
+
+
+class DecodingMode(str, enum.Enum):
+    """How generation is constrained (paper §IV-B3 and the ablation)."""
+
+    TRIE = "trie"        # only the domain's enumerated formulas
+    GRAMMAR = "grammar"  # any well-formed formula over the domain's APs
+    NONE = "none"        # unconstrained
+
+
+EMBEDDED = "embedded"
+
+
+@dataclass
+class TrainConfig:
+    domain: str
+    train_file: Path
+    out_dir: Path
+    base_model: str = EMBEDDED          # "embedded", a local folder, or a hub id
+    labels: str = LabelType.RAW.value
+    max_steps: Optional[int] = None     # wins over epochs when set
+    epochs: float = 10.0
+    max_minutes: Optional[float] = None  # wall-clock budget; training stops cleanly when spent
+    seed: int = 0
+    batch_size: int = 32
+    learning_rate: float = 1e-4
+    warmup_ratio: float = 0.05
+    weight_decay: float = 0.01
+    max_source_tokens: int = 64
+    # Embedded model shape: the decoder is shallow because on a 2-core CPU
+    # the decoder runs once per output token while the encoder runs once.
+    encoder_layers: int = 6
+    decoder_layers: int = 2
+    logging_steps: int = 25
+    progress: bool = True
+
+    def validate(self) -> "TrainConfig":
+        self.train_file, self.out_dir = Path(self.train_file), Path(self.out_dir)
+        LabelType(self.labels)  # raises ValueError naming the bad value
+        if not self.domain:
+            raise ValueError("domain must be given")
+        if not self.train_file.is_file():
+            raise ValueError(f"training file not found: {self.train_file}")
+        if self.max_steps is not None and self.max_steps < 1:
+            raise ValueError("max_steps must be >= 1")
+        if self.epochs <= 0:
+            raise ValueError("epochs must be > 0")
+        if self.max_minutes is not None and self.max_minutes <= 0:
+            raise ValueError("max_minutes must be > 0")
+        if self.batch_size < 1 or self.learning_rate <= 0:
+            raise ValueError("batch_size must be >= 1 and learning_rate > 0")
+        if not 1 <= self.encoder_layers <= 6 or not 1 <= self.decoder_layers <= 6:
+            raise ValueError("encoder_layers and decoder_layers must be between 1 and 6 (MiniLM-L6)")
+        return self
+
+
+@dataclass
+class TranslatorConfig:
+    decoding: str = DecodingMode.TRIE.value
+    beam_size: int = 5
+    top_k: int = 5
+    # Below this confidence the result is CLARIFY: the robot should ask
+    # rather than act on a guess.
+    confidence_threshold: float = 0.5
+    max_input_chars: int = 2000
+    max_source_tokens: int = 64
+    # 0 ranks beams by their plain log-probability, which is what the
+    # confidence (probability mass) is computed from.
+    length_penalty: float = 0.0
+    num_threads: Optional[int] = None  # torch intra-op threads; None leaves torch's default
+
+    def validate(self) -> "TranslatorConfig":
+        DecodingMode(self.decoding)
+        if self.beam_size < 1 or self.top_k < 1:
+            raise ValueError("beam_size and top_k must be >= 1")
+        if not 0.0 <= self.confidence_threshold <= 1.0:
+            raise ValueError("confidence_threshold must be in [0, 1]")
+        if self.max_input_chars < 1 or self.max_source_tokens < 4:
+            raise ValueError("max_input_chars must be >= 1 and max_source_tokens >= 4")
+        return self

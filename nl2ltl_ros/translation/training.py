@@ -1,0 +1,142 @@
+"""Fine-tuning (paper §IV-B1) with the Hugging Face ``Trainer``.
+
+The ``Trainer`` is used as is, so ``accelerate launch`` / ``torchrun`` spread a
+run over several GPUs without new code; on a CPU it runs single-process.  A
+callback enforces ``max_minutes`` so callers with a wall-clock budget (the demo)
+get a usable model when time is up instead of a killed job.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+import random
+import shutil
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Optional
+
+from ..domain import load_domain
+from .base_models import build_embedded, load_seq2seq, subword_codec
+from .config import EMBEDDED, LabelType, TrainConfig
+from .data import load_examples
+from .label_codec import label_vocabulary
+from .manifest import Manifest, file_sha256
+
+
+class TrainStatus(str, enum.Enum):
+    COMPLETED = "completed"          # ran the requested epochs/steps
+    TIME_BUDGET = "time_budget"      # stopped early at max_minutes
+
+
+@dataclass
+class TrainResult:
+    status: TrainStatus
+    model_dir: Path
+    steps: int
+    epochs: float
+    seconds: float
+    final_loss: Optional[float]
+    examples: int
+    manifest: Manifest
+
+
+class _Batches:
+    """Pads a list of encoded examples; labels padded with -100 (ignored by the loss)."""
+
+    def __init__(self, pad_id: int):
+        self.pad_id = pad_id
+
+    def __call__(self, items):
+        import torch
+
+        n = max(len(x["input_ids"]) for x in items)
+        m = max(len(x["labels"]) for x in items)
+        ids = torch.full((len(items), n), self.pad_id, dtype=torch.long)
+        mask = torch.zeros((len(items), n), dtype=torch.long)
+        labels = torch.full((len(items), m), -100, dtype=torch.long)
+        for i, x in enumerate(items):
+            ids[i, : len(x["input_ids"])] = torch.tensor(x["input_ids"])
+            mask[i, : len(x["input_ids"])] = 1
+            labels[i, : len(x["labels"])] = torch.tensor(x["labels"])
+        return {"input_ids": ids, "attention_mask": mask, "labels": labels}
+
+
+def _time_budget_callback(max_minutes: Optional[float]):
+    from transformers import TrainerCallback
+
+    class TimeBudget(TrainerCallback):
+        def __init__(self):
+            self.start, self.hit = time.monotonic(), False
+
+        def on_step_end(self, args, state, control, **kw):
+            if max_minutes is not None and time.monotonic() - self.start > 60.0 * max_minutes:
+                self.hit = control.should_training_stop = True
+            return control
+
+    return TimeBudget()
+
+
+def train(config: TrainConfig) -> TrainResult:
+    """Fine-tune a translator; raises ValueError on bad input, ModelLoadError on a bad base model."""
+    import torch
+    from transformers import Trainer, TrainingArguments
+
+    cfg = config.validate()
+    domain = load_domain(cfg.domain)
+    syntax = LabelType(cfg.labels).value
+    examples = load_examples(cfg.train_file, domain)
+    words = label_vocabulary(domain, syntax)
+    random.seed(cfg.seed)
+    torch.manual_seed(cfg.seed)
+    if cfg.base_model == EMBEDDED:
+        model, tokenizer, codec = build_embedded(words, cfg.encoder_layers, cfg.decoder_layers)
+    else:
+        model, tokenizer = load_seq2seq(cfg.base_model)
+        codec = subword_codec(model, tokenizer, words)
+
+    encoded = []
+    for ex in examples:
+        src = tokenizer(ex.natural, truncation=True, max_length=cfg.max_source_tokens)["input_ids"]
+        encoded.append({"input_ids": src, "labels": codec.encode(domain.print(ex.formula, syntax))})
+    max_label = max(len(codec.encode(domain.print(f, syntax))) for f in domain.formulas)
+
+    scratch = Path(cfg.out_dir) / "_trainer"
+    steps_per_epoch = math.ceil(len(encoded) / cfg.batch_size)
+    total = cfg.max_steps or math.ceil(steps_per_epoch * cfg.epochs)
+    args = TrainingArguments(
+        output_dir=str(scratch), per_device_train_batch_size=cfg.batch_size,
+        num_train_epochs=cfg.epochs, max_steps=cfg.max_steps or -1, learning_rate=cfg.learning_rate,
+        warmup_steps=int(cfg.warmup_ratio * total), weight_decay=cfg.weight_decay,
+        lr_scheduler_type="linear", logging_steps=cfg.logging_steps, save_strategy="no",
+        report_to=[], disable_tqdm=not cfg.progress, seed=cfg.seed, dataloader_num_workers=0,
+        remove_unused_columns=False,
+    )
+    budget = _time_budget_callback(cfg.max_minutes)
+    trainer = Trainer(model=model, args=args, train_dataset=encoded, data_collator=_Batches(tokenizer.pad_token_id),
+                      callbacks=[budget])
+    t0 = time.monotonic()
+    out = trainer.train()
+    seconds = time.monotonic() - t0
+
+    cfg.out_dir.mkdir(parents=True, exist_ok=True)
+    model.generation_config.max_length = max_label + 1
+    trainer.save_model(str(cfg.out_dir))  # save_pretrained: safetensors + config + generation config
+    tokenizer.save_pretrained(str(cfg.out_dir))
+    shutil.rmtree(scratch, ignore_errors=True)
+    losses = [h["loss"] for h in trainer.state.log_history if "loss" in h]
+    status = TrainStatus.TIME_BUDGET if budget.hit else TrainStatus.COMPLETED
+    manifest = Manifest(
+        domain=domain.name, labels=syntax, base_model=cfg.base_model, codec=codec.to_dict(),
+        max_label_tokens=max_label, max_source_tokens=cfg.max_source_tokens,
+        data={"file": str(cfg.train_file), "sha256": file_sha256(cfg.train_file), "rows": len(examples)},
+        training={"status": status.value, "steps": trainer.state.global_step,
+                  "epochs": round(float(trainer.state.epoch or 0.0), 3), "seconds": round(seconds, 1),
+                  "first_loss": losses[0] if losses else None,
+                  "final_loss": losses[-1] if losses else None, "mean_loss": out.training_loss,
+                  "config": {k: str(v) for k, v in asdict(cfg).items()}},
+    )
+    manifest.write(cfg.out_dir)
+    return TrainResult(status, cfg.out_dir, trainer.state.global_step, float(trainer.state.epoch or 0.0),
+                       seconds, manifest.training["final_loss"], len(examples), manifest)
