@@ -17,10 +17,11 @@ MOVE = (
     ("navigate to", "navigating to"), ("proceed to", "proceeding to"),
     ("travel to", "traveling to"), ("make your way to", "making your way to"),
     ("get to", "getting to"), ("visit", "visiting"), ("reach", "reaching"),
-    ("go into", "going into"), ("head over to", "heading over to"),
+    ("head over to", "heading over to"),
 )
 #: entering makes sense for enclosed places only (rooms, areas), see ``is_enclosed``
-MOVE_ENCLOSED = (("enter", "entering"), ("move into", "moving into"), ("walk into", "walking into"))
+MOVE_ENCLOSED = (("enter", "entering"), ("move into", "moving into"), ("walk into", "walking into"),
+                 ("go into", "going into"))
 
 #: "until you X b" / "once you X a": arriving, base form after "you"
 ARRIVE = ("reach", "get to", "arrive at", "make it to", "are at")
@@ -42,8 +43,7 @@ NEVER = ("never go to", "do not ever go to", "never enter", "never visit", "neve
 
 #: remain within a place (imperative / gerund); ``{prep}`` is in/on by the place's noun
 STAY = (("stay {prep}", "staying {prep}"), ("remain {prep}", "remaining {prep}"),
-        ("keep to", "keeping to"), ("stay within", "staying within"),
-        ("stay inside", "staying inside"))
+        ("keep to", "keeping to"), ("stay within", "staying within"))
 
 #: sequencing connective between two clauses ("A, then B"); order-preserving only
 THEN = ("and then", "then", "after that", "and after that", "afterwards", "next", "and next",

@@ -57,7 +57,8 @@ def starts_with_verb(text: str) -> bool:
 def polite(text: str, rng: random.Random) -> str:
     if not starts_with_verb(text):
         return f"please , {text}" if rng.random() < 0.5 else f"{text} , please"
-    return rng.choice(lx.POLITE).format(s=text)
+    wrapped = rng.choice(lx.POLITE).format(s=text)
+    return f"{wrapped} ?" if wrapped.split()[0] in ("could", "can", "would") else wrapped
 
 
 def narrative(text: str, rng: random.Random) -> str:
