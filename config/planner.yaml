@@ -18,7 +18,7 @@ planner_node:
     max_improving_solutions: 0
     polish: true
     loop: auto
-    mip_gap: 0.1
+    mip_gap: 0.2
     threads: 1
     dense_samples: 10
     segment_constraints: true

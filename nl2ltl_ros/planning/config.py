@@ -54,7 +54,7 @@ class PlannerConfig:
     max_attitude_rate: float = 2.0
     max_attitude_accel: float = 6.0
     margin: float = 0.02
-    mip_gap: float = 0.1
+    mip_gap: float = 0.2
     max_improving_solutions: int = 0
     loop: str = "auto"
     polish: bool = True
