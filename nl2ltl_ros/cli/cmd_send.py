@@ -36,7 +36,14 @@ def run(args: argparse.Namespace) -> int:
     client = CommandClient(node_name="nl2ltl_send", context=ctx)
     ex = SingleThreadedExecutor(context=ctx)
     ex.add_node(client)
-    spinner = threading.Thread(target=ex.spin, daemon=True)
+
+    def spin() -> None:
+        try:
+            ex.spin()
+        except Exception:  # noqa: BLE001 - ends with the context
+            pass
+
+    spinner = threading.Thread(target=spin, daemon=True)
     spinner.start()
     try:
         if not client.wait_for_nodes(timeout=min(args.timeout, 15.0), planner=not args.no_plan):
@@ -44,9 +51,10 @@ def run(args: argparse.Namespace) -> int:
                   file=sys.stderr)
             return 1
         ident = client.send(args.text, args.id)
-        a = client.wait(ident, args.timeout, plan=not args.no_plan)
+        a = client.wait(ident, args.timeout, plan=not args.no_plan, resend_every=5.0)
     finally:
         ex.shutdown(timeout_sec=2.0)
+        spinner.join(timeout=2.0)
         client.destroy_node()
         rclpy.shutdown(context=ctx)
     if a.translation is None:

@@ -12,7 +12,7 @@ import collections
 import json
 import threading
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Optional, Union
 
 from nav_msgs.msg import Path
@@ -35,7 +35,7 @@ class Answer:
     sent_at: float = 0.0
     translated_at: float = 0.0
     planned_at: float = 0.0
-    extra: dict = field(default_factory=dict)
+    status_count: int = 0  # plan_status messages seen for this id (a restarted planner re-plans)
 
     @property
     def needs_plan(self) -> bool:
@@ -55,6 +55,7 @@ class CommandClient(Node):
         self.answers: dict[str, Answer] = {}
         self.unmatched: list[dict] = []
         self._paths: collections.OrderedDict = collections.OrderedDict()
+        self._sent: dict[str, str] = {}
         self._keep_paths = keep_paths
         self._pub = self.create_publisher(String, "command", command_qos())
         self.create_subscription(String, "ltl", self._on_ltl, result_reader_qos())
@@ -76,9 +77,11 @@ class CommandClient(Node):
 
     def send(self, text: str, ident: Optional[str] = None) -> str:
         ident = ident or m.new_id("client")
+        data = json.dumps({"id": ident, "command": text})
         with self._cv:
             self.answers[ident] = Answer(ident, sent_at=time.monotonic())
-        self._pub.publish(String(data=json.dumps({"id": ident, "command": text})))
+            self._sent[ident] = data
+        self._pub.publish(String(data=data))
         return ident
 
     def send_raw(self, data: Union[str, bytes]) -> None:
@@ -122,6 +125,7 @@ class CommandClient(Node):
                 self.unmatched.append(payload)
                 return
             a.status, a.planned_at = payload, time.monotonic()
+            a.status_count += 1
             stamp = payload.get("path_stamp")
             if stamp is not None:
                 a.path = self._find_path(stamp)
@@ -141,9 +145,15 @@ class CommandClient(Node):
     def _find_path(self, stamp: float) -> Optional[Path]:
         return self._paths.get(round(float(stamp), 6))
 
-    def wait(self, ident: str, timeout: float = 30.0, *, plan: bool = True) -> Answer:
-        """The answer for ``ident`` once complete (or as far as it got by ``timeout``)."""
+    def wait(self, ident: str, timeout: float = 30.0, *, plan: bool = True,
+             resend_every: Optional[float] = None) -> Answer:
+        """The answer for ``ident`` once complete (or as far as it got by ``timeout``).
+
+        ``resend_every``: publish the command again while no formula has come back
+        (e.g. the translator restarted and missed it); the translator answers an id once.
+        """
         end = time.monotonic() + timeout
+        next_send = time.monotonic() + (resend_every or timeout + 1)
 
         def ready() -> bool:
             a = self.answers.get(ident)
@@ -154,9 +164,14 @@ class CommandClient(Node):
 
         with self._cv:
             while not ready():
-                left = end - time.monotonic()
+                now = time.monotonic()
+                left = end - now
                 if left <= 0:
                     break
+                a = self.answers.get(ident)
+                if resend_every and now >= next_send and ident in self._sent and (a is None or a.translation is None):
+                    self._pub.publish(String(data=self._sent[ident]))
+                    next_send = now + resend_every
                 self._cv.wait(min(left, 0.1))
             return self.answers.setdefault(ident, Answer(ident))
 

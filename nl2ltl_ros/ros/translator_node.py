@@ -30,6 +30,9 @@ from .params import ConfigError, ParamSpec, declare_config, watch_config
 from .qos import COMMAND_DEPTH, command_qos, latched_qos
 
 
+REMEMBER = 1000  # answers kept by id, so a client resending a command gets the same answer
+
+
 @dataclass
 class TranslatorNodeConfig:
     """The node's own settings; the model's are the translator's ``TranslatorConfig``."""
@@ -102,6 +105,8 @@ class TranslatorNode(Node):
         self.translator = translator
         self.model_name = str(getattr(translator, "name", "") or type(translator).__name__)
         self._queue: collections.deque = collections.deque()
+        self._queued: set = set()
+        self._answered: collections.OrderedDict = collections.OrderedDict()  # last REMEMBER answers by id
         self._lock = threading.Lock()
         self._pub_lock = threading.Lock()
         self.counts = collections.Counter()
@@ -121,10 +126,20 @@ class TranslatorNode(Node):
         except m.PayloadError as e:
             self._reject(e.id, e.text, e.reason)
             return
-        with self._lock:
+        with self._lock:  # ids are idempotent: a resent command is answered once, then from memory
+            cached = self._answered.get(cmd.id)
+            duplicate = cached is None and cmd.id in self._queued
             full = len(self._queue) >= self.settings.queue_size
-            if not full:
+            if cached is None and not duplicate and not full:
                 self._queue.append(cmd)
+                self._queued.add(cmd.id)
+        if cached is not None:
+            self.counts["resent"] += 1
+            self._publish(cached, remember=False)
+            return
+        if duplicate:
+            self.counts["resent"] += 1
+            return
         if full:
             self._reject(cmd.id, cmd.text, f"translator busy: {self.settings.queue_size} commands queued")
             return
@@ -142,6 +157,7 @@ class TranslatorNode(Node):
                 if not self._queue:
                     return
                 cmd = self._queue.popleft()
+                self._queued.discard(cmd.id)
             t0 = time.perf_counter()
             try:
                 payload = m.translation_payload(cmd.id, cmd.text, self.translator.translate(cmd.text))
@@ -155,9 +171,14 @@ class TranslatorNode(Node):
             self.counts[payload["status"]] += 1
             self._publish(payload)
 
-    def _publish(self, payload: dict) -> None:
+    def _publish(self, payload: dict, remember: bool = True) -> None:
         with self._pub_lock:
             self._pub.publish(String(data=m.dump(payload, "translation")))
+        if remember and payload["status"] != "error":
+            with self._lock:
+                self._answered[payload["id"]] = payload
+                while len(self._answered) > REMEMBER:
+                    self._answered.popitem(last=False)
         self.counts["answered"] += 1
 
     def pending(self) -> int:

@@ -39,6 +39,10 @@ PHRASEBOOK: dict[str, tuple[str, ...]] = {
         "{a} , then {b}",
         "{a} first , then {b}",
         "start with {a} and then {go:b}",
+        "go from {a} to {b}",
+        "{go:a} , {then} {b}",
+        "{go:a} and then to {b}",
+        "{go:a} , and then {b} at last",
     ),
     "chain": ("{chain}",),
     "visit_while_not": (
@@ -96,6 +100,7 @@ PHRASEBOOK: dict[str, tuple[str, ...]] = {
         "{go:b} while {avoiding:a} , and only then may you go to {a}",
         "do not {enter:a} until you are at {b}",
         "{go:b} first , and do not {enter:a} on the way",
+        "{go:b} , {avoiding:a} until you get there",
     ),
     "stay_until": (
         "{stay:a} until you {reach:b}",
@@ -116,6 +121,8 @@ PHRASEBOOK: dict[str, tuple[str, ...]] = {
         "visit either {a} or {b} before {going:c}",
         "{np_or:a,b} , then {c}",
         "pass through {np_or:a,b} on the way to {c}",
+        "{go_or:a,b} and then to {c}",
+        "go from {np_or:a,b} to {c}",
     ),
     "never": (
         "{never:a}", "{avoid:a} at all times", "always {avoid:a}", "do not ever {enter:a}",

@@ -52,6 +52,11 @@ class TrainConfig:
     # the decoder runs once per output token while the encoder runs once.
     encoder_layers: int = 6
     decoder_layers: int = 2
+    # Embedded model: keep MiniLM's input word embeddings fixed.  Golden
+    # commands use words the synthetic corpus never shows; updating only the
+    # seen words' vectors would move them away from the unseen ones.  It also
+    # skips a dense 30k x 384 gradient and optimizer update per step.
+    freeze_embeddings: bool = True
     logging_steps: int = 25
     progress: bool = True
 

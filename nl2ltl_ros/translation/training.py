@@ -92,6 +92,8 @@ def train(config: TrainConfig) -> TrainResult:
     torch.manual_seed(cfg.seed)
     if cfg.base_model == EMBEDDED:
         model, tokenizer, codec = build_embedded(words, cfg.encoder_layers, cfg.decoder_layers)
+        if cfg.freeze_embeddings:
+            model.encoder.embeddings.word_embeddings.weight.requires_grad_(False)
     else:
         model, tokenizer = load_seq2seq(cfg.base_model)
         codec = subword_codec(model, tokenizer, words)

@@ -58,7 +58,7 @@ def tiny_model(tmp_path_factory) -> Path:
     dom = load_domain("drone")
     rows = [{"natural": dom.print(f, "canonical"), "raw_ltl": dom.print(f, "raw")} for f in dom.formulas[::6]]
     (out / "train.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
-    train(TrainConfig(domain="drone", train_file=out / "train.jsonl", out_dir=out / "model", max_steps=10,
+    train(TrainConfig(domain="drone", train_file=out / "train.jsonl", out_dir=out / "model", max_steps=4,
                       encoder_layers=1, decoder_layers=1, batch_size=8, learning_rate=1e-3, progress=False))
     return out / "model"
 

@@ -123,3 +123,14 @@ def test_late_planner_receives_the_last_formula(session_factory):
     assert a.path is not None
     assert first not in p.client.answers or p.client.answers[first].status is None
     assert p.planner_node.counts["received"] == 1
+
+
+def test_resent_id_is_answered_once(session_factory):
+    tr = FakeTranslator()
+    s = session_factory(translator=tr)
+    for _ in range(3):
+        s.client.send_raw(json.dumps({"id": "same", "command": "go to the red room"}))
+    a = s.client.wait("same", 5)
+    time.sleep(0.5)
+    assert a.translation["status"] == "ok" and tr.calls == 1
+    assert s.translator_node.counts["resent"] == 2

@@ -1,0 +1,66 @@
+"""`nl2ltl-ros send`, `bringup` and `demo` as a user runs them (subprocesses, DDS on loopback)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+pytestmark = pytest.mark.ros
+
+CLI = [sys.executable, "-m", "nl2ltl_ros.cli"]
+
+
+def test_send_prints_formula_and_plan(session_factory):
+    session_factory()
+    out = subprocess.run(CLI + ["send", "swing by landmark 1 before ending up in the red room", "--timeout", "30"],
+                         capture_output=True, text=True, timeout=90)
+    assert out.returncode == 0, out.stderr
+    assert "ltl: F(landmark_1 & Fred_room)" in out.stdout
+    assert "plan        optimal" in out.stdout and "poses" in out.stdout
+
+
+def test_send_json_and_exit_codes(session_factory):
+    session_factory()
+    out = subprocess.run(CLI + ["send", "go to the kitchen", "--json", "--id", "k1"], capture_output=True,
+                         text=True, timeout=90)
+    assert out.returncode == 1 and '"id": "k1"' in out.stdout and "unknown atomic proposition" in out.stdout
+    out = subprocess.run(CLI + ["send", "   "], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 2
+
+
+def test_send_without_nodes_fails_clearly():
+    out = subprocess.run(CLI + ["send", "go", "--timeout", "2"], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 1 and "nl2ltl-ros bringup" in out.stderr
+
+
+def test_bringup_help_lists_modes():
+    out = subprocess.run(CLI + ["bringup", "--help"], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0 and "--processes" in out.stdout
+
+
+def test_demo_with_a_given_model_writes_table_and_recording(tiny_model, tmp_path):
+    rrd = tmp_path / "demo.rrd"
+    out = subprocess.run(CLI + ["demo", "--model-dir", str(tiny_model), "--time-limit", "5", "--rrd", str(rrd),
+                                "go to the blue room", "swing by landmark 1 before ending up in the red room"],
+                         capture_output=True, text=True, timeout=180)
+    assert out.returncode in (0, 1), out.stderr[-2000:]  # 1: the tiny model's answers fall below the threshold
+    lines = out.stdout.splitlines()
+    head = next(i for i, ln in enumerate(lines) if ln.startswith("command"))
+    assert all(w in lines[head] for w in ("LTL", "conf.", "plan", "solve s"))
+    assert lines[head + 2].startswith("go to the blue room") and lines[head + 3].startswith("swing by")
+    from rerun.chunk import RrdReader
+
+    summary = str(RrdReader(rrd).store().summary())
+    assert "/world/regions/red_room" in summary and "rows=2" in summary.split("/log ")[1].splitlines()[0]
+
+
+def test_cached_model_is_not_retrained(tmp_path, monkeypatch):
+    from nl2ltl_ros.demo import model
+
+    d = tmp_path / "m"
+    d.mkdir()
+    (d / model.STAMP).write_text("{}")
+    rep = model.ensure_model("drone", d, max_minutes=0.01)
+    assert rep.trained is False and rep.model_dir == d
