@@ -299,7 +299,8 @@ class _Builder:
             o.subject_to(ca.vec(ca.mtimes(ar, pts)) >= ca.vec(bb - relax))
 
 
-def build(formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarray, hover: bool = False) -> Model:
+def build(formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarray, hover: bool = False,
+          effort_cut: bool = True) -> Model:
     """Build the MILP for ``formula`` from start state ``x0 (12,)``; atoms must exist in ``world``.
 
     ``hover=True`` fixes the loop to ``l = T-1`` (``x_T = x_{T-1}``: the plan ends
@@ -309,7 +310,7 @@ def build(formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarray, ho
     for obs in world.obstacles:
         b.obstacle(obs)
     x0 = np.asarray(x0, float)
-    if hover and not np.any(x0[6:]):  # a valid cut on the objective (see .bounds)
+    if effort_cut and hover and not np.any(x0[6:]):  # a valid cut on the objective (see .bounds)
         from .bounds import effort_lower_bound
 
         lb = effort_lower_bound(formula, world, x0[:3], b.T, cfg.dt, cfg.margin)

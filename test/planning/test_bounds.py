@@ -1,0 +1,53 @@
+"""The effort lower bound must never exceed a true optimum (else it would cut off plans)."""
+
+import itertools
+
+import numpy as np
+import pytest
+
+from nl2ltl_ros.ltl.infix import parse_infix
+from nl2ltl_ros.planning.bounds import _legs_cost, effort_lower_bound
+from nl2ltl_ros.planning.dynamics import start_state
+from nl2ltl_ros.planning.encoding import build
+from nl2ltl_ros.planning.solve import Outcome, solve
+
+from planning_helpers import corridor, small_config
+
+
+def brute_legs(p0, intervals, n=41):
+    best = np.inf
+    grids = [np.linspace(lo, hi, n) for lo, hi in intervals]
+    for pts in itertools.product(*grids):
+        path = np.r_[p0, pts]
+        steps = np.diff(path)
+        legs, cur, d = [], 0.0, 0
+        for s in steps:
+            sd = int(np.sign(s))
+            if sd and d and sd != d:
+                legs.append(cur)
+                cur = 0.0
+            if sd:
+                d, cur = sd, cur + abs(s)
+        legs.append(cur)
+        best = min(best, sum(np.sqrt(legs)) ** 2)
+    return best
+
+
+@pytest.mark.parametrize("p0, ivs", [
+    (0.0, [(1, 2)]), (6.0, [(8, 12), (0, 4)]), (0.0, [(5, 6), (1, 2), (5, 6)]), (3.0, [(2, 4), (0, 1)]),
+    (1.0, [(3, 9), (2, 5)]),
+])
+def test_leg_cost_is_the_minimum_over_paths(p0, ivs):
+    assert _legs_cost(p0, ivs) <= brute_legs(p0, ivs, n=21 if len(ivs) < 3 else 9) + 1e-9
+
+
+@pytest.mark.parametrize("text", ["F b", "F ( c & F a )", "! c U b", "F ( c & ! w ) & F a"])
+def test_bound_below_the_true_optimum(text):
+    w = corridor()
+    cfg = small_config(horizon=8, mip_gap=0.0, max_improving_solutions=0)
+    f = parse_infix(text)
+    x0 = start_state(w.start)
+    out = solve(build(f, w, cfg, x0, hover=True, effort_cut=False), cfg, 30.0)
+    assert out.outcome is Outcome.OPTIMAL
+    lb = effort_lower_bound(f, w, w.start, cfg.horizon, cfg.dt, cfg.margin)
+    assert 0 < lb <= out.objective + 1e-6
