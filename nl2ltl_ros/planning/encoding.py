@@ -41,7 +41,8 @@ import numpy as np
 from ..ltl.ast import Atom, Binary, Constant, Formula, Unary
 from ..ltl.grammar import Op
 from .config import PlannerConfig
-from .world import Region, World
+from .geometry import RegionConstraints
+from .world import World
 
 
 @dataclass
@@ -70,7 +71,7 @@ def polarity(f: Formula, sign: int = 1, out=None) -> dict:
     return out
 
 
-class _Builder:
+class _Builder(RegionConstraints):
     def __init__(self, formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarray, hover: bool):
         self.hover = hover
         self.f, self.w, self.c, self.T = formula, world, cfg, int(cfg.horizon)
@@ -232,72 +233,6 @@ class _Builder:
                 self.until_step(y, a, b, self.shift(y, self.sel(fin)))
         self.memo[f] = y
         return y
-
-    def faces(self, r: Region):
-        """Face ranges over the map: ``(max_j, min_j)`` of ``a_j·p`` on the bounds box."""
-        a = r.A
-        top = np.maximum(a * self.lo, a * self.hi).sum(axis=1)
-        bot = np.minimum(a * self.lo, a * self.hi).sum(axis=1)
-        return top, bot
-
-    def atom(self, r: Region, signs: set) -> ca.MX:
-        o, T, eps = self.opti, self.T, self.eps
-        top, bot = self.faces(r)
-        pos, neg = 1 in signs, -1 in signs
-        inside_possible = bool(np.all(bot <= r.b - eps))
-        rows = np.flatnonzero(top >= r.b + eps)  # faces that can separate within the map
-        if not inside_possible:
-            return ca.DM.zeros(T)
-        if neg and not pos and len(rows) == 0:
-            return ca.DM.ones(T)
-        if neg and not pos:
-            fb = self.binary(len(rows), T)
-            z = 1 - ca.sum1(fb).T
-            o.subject_to(ca.sum1(fb).T <= 1)
-        else:
-            z = self.binary(T)
-            fb = self.binary(len(rows), T) if neg and len(rows) else None
-            if fb is not None:
-                o.subject_to(ca.sum1(fb).T >= 1 - z)
-            elif neg:
-                o.subject_to(z == 1)  # never ε-outside within the map
-        zn = self.shift(z, self.sel(z))
-        seg = self.c.segment_constraints
-        if pos:
-            m = ca.DM(np.maximum(top - (r.b - eps), 0.0))
-            bb = ca.repmat(ca.DM(r.b - eps), 1, T)
-            o.subject_to(ca.vec(ca.mtimes(ca.DM(r.A), self.P)) <= ca.vec(bb + ca.mtimes(m, (1 - z).T)))
-            if seg:
-                o.subject_to(ca.vec(ca.mtimes(ca.DM(r.A), self.P1)) <= ca.vec(bb + ca.mtimes(m, (2 - z - zn).T)))
-        if fb is not None:
-            ar, br = r.A[rows], r.b[rows] + eps
-            m = ca.repmat(ca.DM(br - bot[rows]), 1, T)
-            bb = ca.repmat(ca.DM(br), 1, T)
-            o.subject_to(ca.vec(ca.mtimes(ca.DM(ar), self.P)) >= ca.vec(bb - m * (1 - fb)))
-            if seg:
-                relax = m * (1 - fb) + m * ca.repmat((z + zn).T, len(rows), 1)
-                o.subject_to(ca.vec(ca.mtimes(ca.DM(ar), self.P1)) >= ca.vec(bb - relax))
-                o.subject_to(ca.vec(ca.mtimes(ca.DM(ar), self.P2)) >= ca.vec(bb - relax))
-        return z
-
-    def obstacle(self, r: Region) -> None:
-        """Every step, knots and Bézier mid point, strictly outside ``r`` (by ε)."""
-        o, T = self.opti, self.T
-        top, bot = self.faces(r)
-        rows = np.flatnonzero(top >= r.b + self.eps)
-        if len(rows) == 0:
-            raise ValueError(f"obstacle {r.name} covers the whole map")
-        ar, br = ca.DM(r.A[rows]), r.b[rows] + self.eps
-        bb = ca.repmat(ca.DM(br), 1, T)
-        if len(rows) == 1:
-            relax = ca.DM.zeros(1, T)
-        else:
-            fb = self.binary(len(rows), T)
-            o.subject_to(ca.sum1(fb).T >= 1)
-            relax = ca.repmat(ca.DM(br - bot[rows]), 1, T) * (1 - fb)
-        for pts in (self.P, self.P1, self.P2):
-            o.subject_to(ca.vec(ca.mtimes(ar, pts)) >= ca.vec(bb - relax))
-
 
 def build(formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarray, hover: bool = False,
           effort_cut: bool = True) -> Model:
