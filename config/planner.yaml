@@ -22,3 +22,4 @@ planner_node:
     threads: 1
     dense_samples: 10
     segment_constraints: true
+    continuous_semantics: true

@@ -37,6 +37,9 @@ class PlannerConfig:
     schedule found (which regions when, which loop).  Such plans are FEASIBLE,
     not OPTIMAL: the time-indexed encoding's LP bound is weak (0 effort until
     the visit times are branched on), so proofs of optimality cost seconds.
+    ``continuous_semantics`` (X-free formulas): evaluate the formula on the
+    knots *and* the open steps between them, so a plan cannot satisfy it only
+    at the sampling instants (see :mod:`.encoding`).
     ``loop``: ``free`` lets the solver pick the loop-back step (λ, T binaries);
     ``hover`` fixes it to T-1 (the plan ends hovering); ``auto`` tries
     ``hover`` first and falls back to ``free`` when that is infeasible.
@@ -61,6 +64,7 @@ class PlannerConfig:
     threads: int = 1
     dense_samples: int = 10
     segment_constraints: bool = True
+    continuous_semantics: bool = True
 
     def __post_init__(self) -> None:
         self.start = [float(v) for v in (self.start or [])]

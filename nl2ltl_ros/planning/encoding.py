@@ -38,7 +38,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..ltl.ast import Atom, Binary, Constant, Formula, Unary
+from ..ltl.ast import Atom, Binary, Constant, Formula, Unary, subformulas
 from ..ltl.grammar import Op
 from .config import PlannerConfig
 from .geometry import RegionConstraints
@@ -71,6 +71,32 @@ def polarity(f: Formula, sign: int = 1, out=None) -> dict:
     return out
 
 
+def _temporal(f: Formula) -> bool:
+    return any(isinstance(g, (Unary, Binary)) and g.op.is_temporal for g in subformulas(f))
+
+
+def needs_steps(f: Formula) -> bool:
+    """Whether the open steps between knots can change the truth of ``f``.
+
+    A step's valuation ``m_k`` is, atom by atom in the direction of its polarity,
+    no better than either adjacent knot.  So for formulas built from
+    propositional parts with ``F``, ``∧``, ``∨`` only, a witness on a step is
+    never better than the knot before it, and the knots decide.  ``G``, ``U`` and
+    negated temporal parts can be broken on a step; ``X`` counts positions, so
+    formulas with ``X`` are kept on the knots (and checked there)."""
+    subs = list(subformulas(f))
+    if any(isinstance(g, Unary) and g.op is Op.NEXT for g in subs):
+        return False
+    for g in subs:
+        if isinstance(g, Unary) and g.op is Op.GLOBALLY or isinstance(g, Binary) and g.op is Op.UNTIL:
+            return True
+        if isinstance(g, Unary) and g.op is Op.NOT and _temporal(g.operand):
+            return True
+        if isinstance(g, Binary) and g.op is Op.IMPLIES and _temporal(g.left):
+            return True
+    return False
+
+
 class _Builder(RegionConstraints):
     def __init__(self, formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarray, hover: bool):
         self.hover = hover
@@ -82,6 +108,7 @@ class _Builder(RegionConstraints):
         self.lo, self.hi = world.lower, world.upper
         self.eps = float(cfg.margin)
         self.pol = polarity(formula)
+        self.N = 2 * self.T if cfg.continuous_semantics and needs_steps(formula) else self.T
         self._dynamics(x0)
 
     # -- variables ---------------------------------------------------------
@@ -94,7 +121,7 @@ class _Builder(RegionConstraints):
         return v
 
     def var(self) -> ca.MX:
-        return self.opti.variable(self.T)
+        return self.opti.variable(self.N)
 
     def ones(self, n: int) -> ca.DM:
         return ca.DM.ones(n)
@@ -170,8 +197,30 @@ class _Builder(RegionConstraints):
         self.opti.subject_to(s >= v - 1 + self.lam)
         return s
 
+    def tsel(self, v) -> ca.MX:
+        """Trace value at the loop start (trace position ``l`` or ``2l``)."""
+        return self.sel(v if self.N == self.T else v[0::2])
+
     def shift(self, v, last) -> ca.MX:
         return ca.vertcat(v[1:], last)
+
+    def expand(self, z, signs: set):
+        """Knot values ``z (T,)`` → trace values: ``z`` itself, or with continuous semantics the
+        interleaving ``z_0, m_0, z_1, m_1, …`` where ``m_k`` is the value on the open step
+        ``k → k+1``: ``z_k ∧ z_{k+1}`` for positive atoms (inside all along only when both
+        knots are, by the segment constraints), ``z_k ∨ z_{k+1}`` for negative ones."""
+        if self.N == self.T:
+            return z
+        if isinstance(z, ca.DM):
+            return ca.DM(np.repeat(np.asarray(z, float).ravel(), 2))
+        zn = self.shift(z, self.sel(z))
+        if signs == {1}:
+            m = self.and2(z, zn, self.opti.variable(self.T))
+        elif signs == {-1}:
+            m = self.or2(z, zn, self.opti.variable(self.T))
+        else:
+            m = zn  # two-sided atom: assume the crossing happens first (the verifier re-checks)
+        return ca.vec(ca.horzcat(z, m).T)
 
     # -- Boolean gates (exact on 0/1 inputs) ---------------------------------
     def and2(self, a, b, y=None) -> ca.MX:
@@ -200,25 +249,25 @@ class _Builder(RegionConstraints):
     def enc(self, f: Formula):
         if f in self.memo:
             return self.memo[f]
-        T = self.T
+        N = self.N
         if isinstance(f, Atom):
-            y = self.atom(self.w.regions[f.name], self.pol[f.name])
+            y = self.expand(self.atom(self.w.regions[f.name], self.pol[f.name]), self.pol[f.name])
         elif isinstance(f, Constant):
-            y = ca.DM.ones(T) * float(f.value)
+            y = ca.DM.ones(N) * float(f.value)
         elif isinstance(f, Unary):
             a = self.enc(f.operand)
             if f.op is Op.NOT:
                 y = 1 - a
             elif f.op is Op.NEXT:
-                y = self.shift(a, self.sel(a))
+                y = self.shift(a, self.tsel(a))
             elif f.op is Op.FINALLY:
                 fin = self.var()
                 self.or2(a, self.shift(fin, 0), fin)
-                y = self.or2(fin, self.sel(fin) * self.ones(T))
+                y = self.or2(fin, self.tsel(fin) * self.ones(N))
             elif f.op is Op.GLOBALLY:
                 fin = self.var()
                 self.and2(a, self.shift(fin, 1), fin)
-                y = self.and2(fin, self.sel(fin) * self.ones(T))
+                y = self.and2(fin, self.tsel(fin) * self.ones(N))
         elif isinstance(f, Binary):
             a, b = self.enc(f.left), self.enc(f.right)
             if f.op is Op.AND:
@@ -230,7 +279,7 @@ class _Builder(RegionConstraints):
             elif f.op is Op.UNTIL:
                 fin, y = self.var(), self.var()
                 self.until_step(fin, a, b, self.shift(fin, 0))
-                self.until_step(y, a, b, self.shift(y, self.sel(fin)))
+                self.until_step(y, a, b, self.shift(y, self.tsel(fin)))
         self.memo[f] = y
         return y
 

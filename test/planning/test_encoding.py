@@ -29,6 +29,7 @@ def knot_trace(w, r):
 @pytest.mark.parametrize("text", [
     "F a", "F ( a & F b )", "X X ( ! a )", "F b & G ! c", "! b U a", "F G a", "F tri",
     "( ! a U b ) | F c", "G ( a -> F b ) & F a", "F ( b & ! w )",
+    "! b U ( ! w U c )", "( ! b U a ) U c", "G F a",
 ])
 def test_satisfiable_formulas_give_verified_plans(text):
     w, r = plan(text)
