@@ -5,12 +5,12 @@ Formulation (``T`` = horizon, knots ``x_0..x_T ∈ R^12``, inputs ``u_0..u_{T-1}
     min  dt · Σ_k ||u_k||_1
     s.t. x_0 = x_start,  x_{k+1} = A x_k + B u_k                (exact ZOH)
          box bounds on v, θ, θ̇, u at the knots; p_k, θ_k and the mid Bézier
-         points q_k + dt/2·q̇_k inside the bounds, so the whole continuous path is
+         points q_k + dt/2·q̇_k inside the bounds, so the whole continuous path is in
          λ ∈ {0,1}^T, Σ λ_l = 1,  |x_T − x_l| ≤ M_x (1 − λ_l)      (lasso: x_T = x_l)
          [φ]_0 = 1
 
 Trace positions are the knots ``0..T-1``; position ``T-1`` is followed by the
-loop start ``l``.  Every subformula ψ gets a vector ``[ψ] ∈ [0,1]^T`` of
+loop start ``l`` (``hover``: ``l = T-1`` fixed, λ not needed).  Every subformula ψ gets a vector ``[ψ] ∈ [0,1]^N`` of
 continuous variables that the constraints pin to the exact 0/1 truth value
 given the binaries (``∧``: y ≤ a, y ≤ b, y ≥ a+b−1; ``∨``: y ≥ a, y ≥ b,
 y ≤ a+b).  Temporal operators use the linear two-pass lasso encoding: a
@@ -27,8 +27,22 @@ so the binaries are only λ and the AP literals: linear in T.  APs use one
 binary per step, and only the side their polarity needs: positive
 ``z_k = 1 ⇒ A p_k ≤ b − ε``; negative ``z_k = 0 ⇒ ∃ face j: a_j·p_k ≥ b_j + ε``
 (one binary per face that can separate inside the map).  Big-M per face is the
-range of ``a_j·p`` over the map box.  With ``segment_constraints`` the Bézier
-mid point follows the same side when both ends do (no corner cutting).
+range of ``a_j·p`` over the map box (see :mod:`.geometry`; with
+``segment_constraints`` a step whose two knots agree on an AP stays on that
+side all along).
+
+Continuous semantics (``continuous_semantics``, formulas with ``G``/``U``):
+the trace becomes ``w_0 m_0 w_1 m_1 … w_{T-1} m_{T-1}`` (length ``N = 2T``,
+loop start ``2l``), where ``m_k`` is what holds on the open step ``k → k+1``
+(positive atom: ``z_k ∧ z_{k+1}``, negative: ``z_k ∨ z_{k+1}``, no new
+binaries).  So ``¬a U b`` cannot be met by jumping over ``a`` between two
+samples, and ``(¬b U a) U c`` must really keep its promise on the way from
+``a`` to ``c``.  Without ``X`` (stutter-invariant LTL), the densely sampled
+path then satisfies φ whenever the encoding does, except for paths that cross
+a face twice within one step, which the verifier reports.
+
+Sizes: ``T`` (λ, free loop) + ``T`` per positive AP + ``T·(#faces)`` per
+negative AP binaries; ``O(|φ|·N)`` continuous variables and constraints.
 """
 
 from __future__ import annotations
@@ -38,9 +52,10 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..ltl.ast import Atom, Binary, Constant, Formula, Unary, subformulas
+from ..ltl.ast import Atom, Binary, Constant, Formula, Unary
 from ..ltl.grammar import Op
 from .config import PlannerConfig
+from .analysis import needs_steps, polarity  # noqa: F401 - polarity re-exported
 from .geometry import RegionConstraints
 from .world import World
 
@@ -56,45 +71,6 @@ class Model:
     objective: ca.MX
     num_binaries: int
     discrete: list  # the binary MX variables, for fixing them in the polish LP
-
-
-def polarity(f: Formula, sign: int = 1, out=None) -> dict:
-    """Atom name → set of signs (+1 positive, −1 under an odd number of negations)."""
-    out = {} if out is None else out
-    if isinstance(f, Atom):
-        out.setdefault(f.name, set()).add(sign)
-    elif isinstance(f, Unary):
-        polarity(f.operand, -sign if f.op is Op.NOT else sign, out)
-    elif isinstance(f, Binary):
-        polarity(f.left, -sign if f.op is Op.IMPLIES else sign, out)
-        polarity(f.right, sign, out)
-    return out
-
-
-def _temporal(f: Formula) -> bool:
-    return any(isinstance(g, (Unary, Binary)) and g.op.is_temporal for g in subformulas(f))
-
-
-def needs_steps(f: Formula) -> bool:
-    """Whether the open steps between knots can change the truth of ``f``.
-
-    A step's valuation ``m_k`` is, atom by atom in the direction of its polarity,
-    no better than either adjacent knot.  So for formulas built from
-    propositional parts with ``F``, ``∧``, ``∨`` only, a witness on a step is
-    never better than the knot before it, and the knots decide.  ``G``, ``U`` and
-    negated temporal parts can be broken on a step; ``X`` counts positions, so
-    formulas with ``X`` are kept on the knots (and checked there)."""
-    subs = list(subformulas(f))
-    if any(isinstance(g, Unary) and g.op is Op.NEXT for g in subs):
-        return False
-    for g in subs:
-        if isinstance(g, Unary) and g.op is Op.GLOBALLY or isinstance(g, Binary) and g.op is Op.UNTIL:
-            return True
-        if isinstance(g, Unary) and g.op is Op.NOT and _temporal(g.operand):
-            return True
-        if isinstance(g, Binary) and g.op is Op.IMPLIES and _temporal(g.left):
-            return True
-    return False
 
 
 class _Builder(RegionConstraints):
