@@ -11,6 +11,7 @@ re-solved, giving the least-effort trajectory for that discrete schedule.
 from __future__ import annotations
 
 import enum
+import threading
 import time
 from dataclasses import dataclass, field
 
@@ -59,11 +60,24 @@ def solver_options(cfg: PlannerConfig, time_limit: float, solution_limit: int = 
     return base
 
 
+_PLUGIN_LOCK = threading.Lock()
+_LOADED: set = set()
+
+
+def _load_plugin(name: str) -> None:
+    """Load CasADi's solver plugin once, under a lock (first loads are not thread-safe)."""
+    with _PLUGIN_LOCK:
+        if name not in _LOADED:
+            ca.load_conic(name)
+            _LOADED.add(name)
+
+
 def _run(model: Model, cfg: PlannerConfig, time_limit: float, solution_limit: int):
     """One solver call → (outcome, status text, wall time, value getter or None)."""
     opti = model.opti
     t0 = time.perf_counter()
     try:
+        _load_plugin(cfg.solver)
         opti.solver(cfg.solver, solver_options(cfg, time_limit, solution_limit))
     except Exception as e:  # noqa: BLE001 - plugin load failures, licence errors
         return Outcome.FAILED, f"{cfg.solver} unavailable: {str(e).strip().splitlines()[-1]}", 0.0, None
@@ -78,13 +92,16 @@ def _run(model: Model, cfg: PlannerConfig, time_limit: float, solution_limit: in
     except Exception:  # noqa: BLE001
         stats = {}
     status = str(stats.get("return_status", "")).strip()
+    if stats.get("secondary_return_status"):  # cbc: 'finished' + 'stopped on gap' / 'stopped on time'
+        status = f"{status} ({stats['secondary_return_status']})"
     low = status.lower()
     has_primal = str(stats.get("primal_solution_status", "")).lower() == "feasible"
-    if "infeasible" in low and "unbounded" not in low:
+    if ("infeasible" in low or "not feasible" in low) and "unbounded" not in low:
         return Outcome.INFEASIBLE, status, elapsed, None
-    if low == "optimal" or (stats.get("success") and "limit" not in low):
+    if low == "optimal" or (stats.get("success") and "limit" not in low) or "stopped on gap" in low \
+            or low == "finished (optimal)":
         return Outcome.OPTIMAL, status, elapsed, value
-    if "limit" in low:
+    if "limit" in low or "stopped on time" in low:
         return (Outcome.FEASIBLE, status, elapsed, value) if has_primal else (Outcome.TIMEOUT, status, elapsed, None)
     return Outcome.FAILED, f"{cfg.solver}: {status or 'unknown solver status'}", elapsed, None
 

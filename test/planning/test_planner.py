@@ -99,3 +99,24 @@ def test_plan_cli_drone(capsys):
     assert main(["plan", "--formula", "F ( kitchen )"]) == 2
     assert "kitchen" in capsys.readouterr().out
     assert main(["plan", "--formula", "F ( blue_room ) & G ( green_room )"]) == 1
+
+
+def test_concurrent_calls_from_threads():
+    from concurrent.futures import ThreadPoolExecutor
+
+    planner = Planner(small_config(horizon=8), corridor())
+    texts = ["F a", "F ( c & ! w )", "F a & G b", "F ( a & F c )"]
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        results = list(pool.map(planner.plan, texts))
+    assert [r.status.ok for r in results] == [True, True, False, True]
+    assert all(r.verified for r in results if r.ok)
+
+
+def test_cbc_and_unavailable_gurobi():
+    p = Planner(small_config(solver="cbc", max_improving_solutions=0), corridor())
+    assert p.plan("F ( a & F c )").ok
+    assert Planner(small_config(solver="cbc", horizon=3), corridor()).plan("F b").status is PlanStatus.INFEASIBLE
+    r = Planner(small_config(solver="gurobi"), corridor()).plan("F a")
+    assert r.status in (PlanStatus.ERROR, PlanStatus.OPTIMAL, PlanStatus.FEASIBLE)
+    if r.status is PlanStatus.ERROR:
+        assert "gurobi" in r.reason
