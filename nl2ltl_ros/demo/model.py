@@ -20,6 +20,29 @@ STAMP = "demo_model.json"
 DEFAULT_MAX_MINUTES = 9.0  # + synthesis, loading and planning: first run well under 15 minutes
 
 
+def torch_threads() -> Optional[int]:
+    """1 thread when other jobs load the CPU (OpenMP threads that wait on each other lose
+    most of their time slices there), else torch's default."""
+    import os
+
+    try:
+        busy = os.getloadavg()[0] > 0.5 * (os.cpu_count() or 1)
+    except OSError:
+        busy = False
+    return 1 if busy else None
+
+
+def train_config(**kw):
+    """TrainConfig with ``num_threads`` where the translator supports it."""
+    import dataclasses
+
+    from ..translation import TrainConfig
+
+    if "num_threads" in {f.name for f in dataclasses.fields(TrainConfig)}:
+        kw.setdefault("num_threads", torch_threads())
+    return TrainConfig(**kw)
+
+
 def default_model_dir(domain: str = "drone") -> Path:
     return user_cache_dir() / "models" / f"{domain}-embedded"
 
@@ -48,7 +71,7 @@ def ensure_model(domain: str = "drone", model_dir: Optional[Path] = None, *,
         return ModelReport(model_dir, trained=False)
     from ..domain import load_domain
     from ..synthesis import SynthesisConfig, synthesize, write_jsonl
-    from ..translation import TrainConfig, train
+    from ..translation import train
 
     data = user_cache_dir() / "data" / f"{domain}-synthetic.jsonl"
     t0 = time.perf_counter()
@@ -64,9 +87,9 @@ def ensure_model(domain: str = "drone", model_dir: Optional[Path] = None, *,
         + (f", {max_steps} steps" if max_steps else "") + f") -> {model_dir}")
     model_dir.mkdir(parents=True, exist_ok=True)
     (model_dir / STAMP).unlink(missing_ok=True)
-    result = train(TrainConfig(domain=domain, train_file=data, out_dir=model_dir, base_model="embedded",
-                               labels="raw", max_steps=max_steps, max_minutes=max_minutes, seed=0,
-                               progress=progress))
+    result = train(train_config(domain=domain, train_file=data, out_dir=model_dir, base_model="embedded",
+                                labels="raw", max_steps=max_steps, max_minutes=max_minutes, seed=0,
+                                progress=progress))
     t2 = time.perf_counter()
     steps = getattr(result, "steps", None) or getattr(result, "global_step", None)
     (model_dir / STAMP).write_text(json.dumps({

@@ -97,8 +97,10 @@ def run_demo(*, model_dir: Optional[Path], commands=COMMANDS, rrd: Optional[Path
         model_dir = report.model_dir
         if report.trained:
             log(f"      trained in {report.train_seconds / 60:.1f} min; cached for later runs")
+    from .model import torch_threads
+
     try:
-        translator = Translator.load(model_dir, TranslatorConfig())
+        translator = Translator.load(model_dir, TranslatorConfig(num_threads=torch_threads()))
     except ModelLoadError as e:
         log(f"error: {e}")
         return 1, []
@@ -125,6 +127,12 @@ def run_demo(*, model_dir: Optional[Path], commands=COMMANDS, rrd: Optional[Path
                          "solve_time": a.status["solve_time"] if a.status else None, "_plan": plan,
                          "latency_s": (a.planned_at or a.translated_at or a.sent_at) - a.sent_at})
     print_table(rows)
+    unsure = sum(r["translation"] == "clarify" for r in rows)
+    if unsure > len(rows) // 2:
+        steps = _trained_steps(Path(model_dir))
+        log(f"note: the model was unsure of {unsure} of {len(rows)} commands (status clarify: the robot asks "
+            f"instead of acting){f'; it trained only {steps} steps' if steps is not None else ''}. "
+            "Train longer on an idle machine: nl2ltl-ros demo --retrain --max-minutes 14")
     if rrd or spawn:
         from ..viz import PlanRecording
 
@@ -140,6 +148,15 @@ def run_demo(*, model_dir: Optional[Path], commands=COMMANDS, rrd: Optional[Path
     log(f"demo finished in {time.perf_counter() - t_start:.0f} s")
     ok = all(r["plan"] in ("optimal", "feasible") for r in rows)
     return (0 if ok else 1), rows
+
+
+def _trained_steps(model_dir: Path) -> Optional[int]:
+    import json
+
+    try:
+        return int(json.loads((model_dir / "demo_model.json").read_text())["steps"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
 
 
 def _spawn_viewer(rrd: Path, log) -> None:
