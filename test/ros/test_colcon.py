@@ -63,12 +63,15 @@ def test_colcon_installs_executables_and_share(workspace):
               "msg_schemas/plan_status.schema.json"):
         assert (share / f).is_file(), f
     assert (prefix.parent.parent / "install" / "setup.bash").is_file()
-    out = subprocess.run([sys.executable, "-c", "import nl2ltl_ros, nl2ltl_ros.resources as r; "
-                          "print(nl2ltl_ros.__file__); print(r.share_dir())"], cwd="/", env=_env(workspace),
+    code = ("import nl2ltl_ros.resources as r, nl2ltl_ros.ros.translator_node as t, nl2ltl_ros.viz as v; "
+            "print(t.__file__); print(v.__file__); print(r.share_dir())")
+    out = subprocess.run([sys.executable, "-c", code], cwd="/", env=_env(workspace),
                          capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
-    assert str(workspace / "install") in out.stdout.splitlines()[0], "the installed copy must be imported"
-    assert str(share) in out.stdout.splitlines()[1]
+    node_file, viz_file, share_line = out.stdout.splitlines()
+    for f in (node_file, viz_file):
+        assert f.startswith(str(workspace / "install")), f"the installed copy must be imported, got {f}"
+    assert str(share) in share_line
 
 
 def test_installed_translator_node_runs_with_a_params_file(workspace, tiny_model, tmp_path):
