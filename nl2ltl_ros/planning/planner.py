@@ -46,32 +46,32 @@ class Planner:
         cfg = self.config if horizon is None else self.config.replace(horizon=int(horizon))
         text = formula if isinstance(formula, str) else None
 
-        def fail(status: PlanStatus, reason: str, **kw) -> PlanResult:
+        def result(status: PlanStatus, reason: str, **kw) -> PlanResult:
             return PlanResult(status, reason, formula=text or "", horizon=cfg.horizon, dt=cfg.dt, **kw)
 
         if isinstance(formula, str):
             try:
                 formula = parse_infix(formula)
             except LTLSyntaxError as e:
-                return fail(PlanStatus.ERROR, f"malformed formula: {e.message} at position {e.position}")
+                return result(PlanStatus.ERROR, f"malformed formula: {e.message} at position {e.position}")
         try:
             text = text or print_infix(formula)
             unknown = sorted(atoms(formula) - set(self.world.regions))
         except Exception as e:  # noqa: BLE001 - not a formula object
-            return fail(PlanStatus.ERROR, f"not a formula: {e}")
+            return result(PlanStatus.ERROR, f"not a formula: {e}")
         if unknown:
-            return fail(PlanStatus.ERROR, f"unknown atomic proposition(s) {', '.join(unknown)}: world "
+            return result(PlanStatus.ERROR, f"unknown atomic proposition(s) {', '.join(unknown)}: world "
                         f"{self.world.name} has {', '.join(self.world.atoms)}")
         try:
             x0 = start_state(start if start is not None else (cfg.start or self.world.start))
         except ValueError as e:
-            return fail(PlanStatus.ERROR, f"bad start: {e}")
+            return result(PlanStatus.ERROR, f"bad start: {e}")
         problem = self._start_problem(x0, cfg)
         if problem:
-            return fail(PlanStatus.ERROR, problem)
+            return result(PlanStatus.ERROR, problem)
         reason = unsatisfiable_reason(formula, self.world, x0[POS], cfg.margin)
         if reason:
-            return fail(PlanStatus.INFEASIBLE, reason)
+            return result(PlanStatus.INFEASIBLE, reason)
         from .encoding import build  # casadi only from here on
         from .solve import Outcome, solve
 
@@ -81,36 +81,36 @@ class Planner:
             try:
                 model = build(formula, self.world, cfg, x0, hover=hover)
             except Exception as e:  # noqa: BLE001
-                return fail(PlanStatus.ERROR, f"could not build the MILP: {e}")
+                return result(PlanStatus.ERROR, f"could not build the MILP: {e}")
             sizes = dict(build_time=sizes.get("build_time", 0.0) + model_time(t_call, sizes),
                          num_binaries=model.num_binaries, num_variables=int(model.opti.nx),
                          num_constraints=int(model.opti.ng), solve_time=sizes.get("solve_time", 0.0))
             left = cfg.time_limit - (time.perf_counter() - t_call)
             if left <= 0:
-                return fail(PlanStatus.TIMEOUT, f"time limit {cfg.time_limit:g} s spent building the model", **sizes)
+                return result(PlanStatus.TIMEOUT, f"time limit {cfg.time_limit:g} s spent building the model", **sizes)
             out = solve(model, cfg, left)
             sizes["solve_time"] += out.solve_time
             if out.outcome is not Outcome.INFEASIBLE:
                 break
         loop_kind = "hover at the end" if hover else "loop chosen by the solver"
         if out.outcome is Outcome.INFEASIBLE:
-            return fail(PlanStatus.INFEASIBLE, f"no trajectory of {cfg.horizon} steps x {cfg.dt:g} s "
+            return result(PlanStatus.INFEASIBLE, f"no trajectory of {cfg.horizon} steps x {cfg.dt:g} s "
                         f"satisfies it within the limits ({cfg.solver}: {out.message})", **sizes)
         if out.outcome is Outcome.TIMEOUT:
-            return fail(PlanStatus.TIMEOUT, f"no plan found within the time limit of {cfg.time_limit:g} s", **sizes)
+            return result(PlanStatus.TIMEOUT, f"no plan found within the time limit of {cfg.time_limit:g} s", **sizes)
         if out.outcome is Outcome.FAILED:
-            return fail(PlanStatus.ERROR, out.message, **sizes)
+            return result(PlanStatus.ERROR, out.message, **sizes)
         states, inputs = out.X.T.copy(), out.U.T.copy()
         loop = int(np.argmax(out.lam))
         violations = verify_plan(formula, self.world, cfg, states, inputs, loop, x0)
         plan = dict(times=np.arange(cfg.horizon + 1) * cfg.dt, states=states, inputs=inputs, loop_index=loop,
                     objective=out.objective, violations=violations, verified=not violations, **sizes)
         if violations:
-            return fail(PlanStatus.ERROR, "the solver's plan failed verification: " + "; ".join(violations), **plan)
+            return result(PlanStatus.ERROR, "the solver's plan failed verification: " + "; ".join(violations), **plan)
         status = PlanStatus.OPTIMAL if out.outcome is Outcome.OPTIMAL else PlanStatus.FEASIBLE
         why = (f"optimal within the {cfg.mip_gap:g} MIP gap" if status is PlanStatus.OPTIMAL
                else f"best plan at the solver's limit, not proven optimal: {out.message}")
-        return fail(status, f"plan found and verified ({why}; {loop_kind})", **plan)
+        return result(status, f"plan found and verified ({why}; {loop_kind})", **plan)
 
     def _start_problem(self, x0: np.ndarray, cfg: PlannerConfig) -> str:
         p = x0[POS]
