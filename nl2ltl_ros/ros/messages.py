@@ -21,6 +21,7 @@ from typing import Any, Iterable, Optional
 from ..resources import schema_dir
 
 ERROR_TEXT_CHARS = 1000  # how much of a bad command an error answer echoes
+MAX_ID_CHARS = 128  # as in the schemas
 _anon = itertools.count(1)
 
 
@@ -30,7 +31,7 @@ class PayloadError(ValueError):
     def __init__(self, reason: str, id: Optional[str] = None, text: str = "") -> None:
         super().__init__(reason)
         self.reason = reason
-        self.id = id or new_id()
+        self.id = id if isinstance(id, str) and 0 < len(id) <= MAX_ID_CHARS else new_id()
         self.text = text[:ERROR_TEXT_CHARS]
 
 

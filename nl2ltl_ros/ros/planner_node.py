@@ -127,6 +127,13 @@ class PlannerNode(Node):
 
     def _on_ltl(self, raw: bytes) -> None:
         self.counts["received"] += 1
+        try:
+            self._accept(raw)
+        except Exception as e:  # noqa: BLE001 - never let one message stop the executor
+            self.counts["internal_errors"] += 1
+            self.get_logger().error(f"unexpected error handling an ltl message: {e!r}")
+
+    def _accept(self, raw: bytes) -> None:
         t0 = time.perf_counter()
         try:
             req = m.parse_ltl(m.decode_string_cdr(raw), max_chars=self.settings.max_formula_chars)
@@ -183,8 +190,13 @@ class PlannerNode(Node):
         self.counts[payload["status"]] += 1
         if payload["status"] not in ("optimal", "feasible"):
             self.get_logger().warning(f"{payload['id']}: {payload['status']}: {payload['reason']}")
+        try:
+            data = m.dump(payload, "plan_status")
+        except m.PayloadError as e:  # our bug, not the sender's: still answer, with a valid payload
+            self.get_logger().error(f"invalid outgoing plan_status payload: {e.reason}")
+            data = m.dump(m.plan_error_payload(e.id, f"internal error: {e.reason}"), "plan_status")
         with self._pub_lock:
-            self._status_pub.publish(String(data=m.dump(payload, "plan_status")))
+            self._status_pub.publish(String(data=data))
         self.counts["answered"] += 1
 
     def pending(self) -> int:

@@ -122,6 +122,13 @@ class TranslatorNode(Node):
     def _on_command(self, raw: bytes) -> None:
         self.counts["received"] += 1
         try:
+            self._accept(raw)
+        except Exception as e:  # noqa: BLE001 - never let one message stop the executor
+            self.counts["internal_errors"] += 1
+            self.get_logger().error(f"unexpected error handling a command: {e!r}")
+
+    def _accept(self, raw: bytes) -> None:
+        try:
             cmd = m.parse_command(m.decode_string_cdr(raw), max_chars=self.settings.max_command_chars)
         except m.PayloadError as e:
             self._reject(e.id, e.text, e.reason)
@@ -172,8 +179,15 @@ class TranslatorNode(Node):
             self._publish(payload)
 
     def _publish(self, payload: dict, remember: bool = True) -> None:
+        try:
+            data = m.dump(payload, "translation")
+        except m.PayloadError as e:  # our bug, not the sender's: still answer, with a valid payload
+            self.get_logger().error(f"invalid outgoing translation payload: {e.reason}")
+            payload = m.translation_error_payload(e.id, str(payload.get("command", "")),
+                                                  f"internal error: {e.reason}", self.model_name)
+            data, remember = m.dump(payload, "translation"), False
         with self._pub_lock:
-            self._pub.publish(String(data=m.dump(payload, "translation")))
+            self._pub.publish(String(data=data))
         if remember and payload["status"] != "error":
             with self._lock:
                 self._answered[payload["id"]] = payload

@@ -26,6 +26,9 @@ BAD_COMMANDS = [
     (json.dumps({"id": "j2"}), "error", "error"),  # missing field
     (json.dumps({"command": "go to the red room"}), "error", "error"),
     (json.dumps({"id": "j3", "command": 7}), "error", "error"),
+    (json.dumps({"id": "x" * 500, "command": "go to the red room"}), "error", "error"),  # id too long
+    (json.dumps({"id": "", "command": "go to the red room"}), "error", "error"),
+    ('{"id": "j4", "command": "go", "id": "dup"}', "clarify", "error"),  # duplicate key: JSON keeps the last
     (json.dumps(["go"]), "clarify", "error"),  # not an object: plain text the model is unsure of
     ("go to the kitchen", "ok", "error"),  # translates to an AP the world does not have
     ("crash", "error", "error"),  # the model raises
@@ -56,6 +59,7 @@ def test_bad_command_corpus(session_factory):
         if want_t == "error":
             assert a.translation["error"]
     assert s.translator_node.counts["answered"] == len(BAD_COMMANDS)
+    assert s.translator_node.counts["internal_errors"] == s.planner_node.counts["internal_errors"] == 0
     ident = s.client.send("visit the blue room")  # still alive and well
     assert s.client.wait(ident, 5).status["status"] == "optimal"
 
@@ -84,6 +88,7 @@ def test_bad_formula_corpus(session_factory):
     time.sleep(0.5)
     assert any("UTF-8" in (a.status or {}).get("reason", "") for a in s.client.answers.values())
     assert s.planner_node.counts["answered"] == len(cases) + 1
+    assert s.planner_node.counts["internal_errors"] == 0
 
 
 def test_burst_of_1000_commands_every_id_answered(session_factory):
