@@ -36,21 +36,23 @@ DOMAINS = ("drone", "cleanup", "pick")
 # Paper Table I (BART-large), exact match %, drone / cleanup / pick.
 PAPER = {
     "golden-raw": (90.78, 97.84, 95.97), "golden-canonical": (90.56, 97.81, 95.70),
-    "syn-aug-raw-trie": (69.39, 78.00, 81.45), "syn-aug-canonical-trie": (68.99, 77.90, 78.23),
+    "syn-aug-raw-trie": (69.39, 78.00, 81.45), "syn-aug-raw-trie-nonorm": (69.39, 78.00, 81.45),
+    "syn-aug-canonical-trie": (68.99, 77.90, 78.23),
     "syn-aug-raw-none": (68.23, 76.26, 81.05), "syn-aug-canonical-none": (67.45, 72.06, 69.49),
     "syn-raw-trie": (29.43, 52.51, 80.38), "syn-canonical-trie": (39.21, 53.16, 67.88),
 }
 ROW_NAMES = {
     "golden-raw": "FT-Raw, golden k-fold", "golden-canonical": "FT-Canonical, golden k-fold",
-    "syn-aug-raw-trie": "FT-Raw, synthetic", "syn-aug-canonical-trie": "FT-Canonical, synthetic",
+    "syn-aug-raw-trie": "FT-Raw, synthetic", "syn-aug-raw-trie-nonorm": "FT-Raw, synthetic, no number-word normalisation",
+    "syn-aug-canonical-trie": "FT-Canonical, synthetic",
     "syn-aug-raw-grammar": "FT-Raw, synthetic, grammar decoding",
     "syn-aug-canonical-grammar": "FT-Canonical, synthetic, grammar decoding",
     "syn-aug-raw-none": "FT-Raw-NoConstrainedDecoding", "syn-aug-canonical-none": "FT-Canonical-NoConstrainedDecoding",
     "syn-raw-trie": "FT-Raw, synthetic, no augmentation", "syn-canonical-trie": "FT-Canonical, synthetic, no augmentation",
 }
 # Epochs per corpus size: small corpora need many passes, drone's 5900 rows few.
-EPOCHS = {("drone", "syn-aug"): 4, ("drone", "syn"): 15, ("cleanup", "syn-aug"): 15, ("cleanup", "syn"): 60,
-          ("pick", "syn-aug"): 60, ("pick", "syn"): 300, ("drone", "golden"): 8, ("cleanup", "golden"): 10,
+EPOCHS = {("drone", "syn-aug"): 2.5, ("drone", "syn"): 8, ("cleanup", "syn-aug"): 15, ("cleanup", "syn"): 60,
+          ("pick", "syn-aug"): 60, ("pick", "syn"): 100, ("drone", "golden"): 8, ("cleanup", "golden"): 10,
           ("pick", "golden"): 40}
 
 
@@ -59,12 +61,15 @@ def trained(args, domain, corpus, labels, train_file, tag=None, epochs=None):
     epochs = (epochs or EPOCHS[(domain, corpus)]) * args.epoch_scale
     try:
         m = Manifest.read(out)
-        if m.data.get("sha256") == file_sha256(train_file) and m.training["config"]["epochs"] == str(epochs):
+        c = m.training["config"]
+        if m.data.get("sha256") == file_sha256(train_file) and (c["epochs"], c["learning_rate"], c.get("freeze_embeddings"),
+                                                                c.get("normalize_numbers")) == (str(epochs), str(args.lr), "True", "True"):
             return out, m.training
     except Exception:  # noqa: BLE001 - absent or stale: retrain
         pass
     res = train(TrainConfig(domain=domain, train_file=train_file, out_dir=out, labels=labels, epochs=epochs,
-                            seed=args.seed, learning_rate=args.lr, max_minutes=args.max_minutes))
+                            seed=args.seed, learning_rate=args.lr, max_minutes=args.max_minutes,
+                            num_threads=args.threads))
     return out, res.manifest.training
 
 
@@ -100,6 +105,38 @@ def save(results, path):
                          f"train {g.get('train_seconds', 0):.0f} s, {g.get('train_steps', '?')} steps, "
                          f"eval {g['ms_per_command']} ms/cmd (batched)")
     path.with_suffix(".md").write_text("\n".join(lines) + "\n")
+    plot(results, path.with_suffix(".png"))
+
+
+def plot(results, png):
+    """Grouped bars: ours vs the paper, one panel per domain."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return
+    keys = [k for k in ROW_NAMES if k in results["rows"]]
+    if not keys:
+        return
+    fig, axes = plt.subplots(1, 3, figsize=(15, 0.45 * len(keys) + 2), sharey=True)
+    for ax, d in zip(axes, DOMAINS):
+        ys = range(len(keys))
+        ours = [100 * results["rows"][k].get(d, {}).get("exact", float("nan")) for k in keys]
+        paper = [PAPER.get(k, (float("nan"),) * 3)[DOMAINS.index(d)] for k in keys]
+        ax.barh([y + 0.2 for y in ys], ours, height=0.4, label="ours (MiniLM, CPU)")
+        ax.barh([y - 0.2 for y in ys], paper, height=0.4, label="paper (BART-large)", alpha=0.6)
+        ax.set_title(d)
+        ax.set_xlim(0, 100)
+        ax.set_xlabel("exact match % on golden-dev")
+    axes[0].set_yticks(list(range(len(keys))))
+    axes[0].set_yticklabels([ROW_NAMES[k] for k in keys], fontsize=8)
+    axes[0].invert_yaxis()
+    axes[-1].legend(loc="lower right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
 
 
 def main() -> int:
@@ -115,7 +152,11 @@ def main() -> int:
     ap.add_argument("--lr", type=float, default=1.5e-4)
     ap.add_argument("--max-minutes", type=float, default=None, help="per-model training budget")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--threads", type=int, default=1, help="torch threads (1: robust when other jobs share the CPU)")
     args = ap.parse_args()
+    import torch
+
+    torch.set_num_threads(args.threads)
 
     results = {"rows": {}, "settings": {k: str(v) for k, v in vars(args).items()}}
     if args.out.with_suffix(".json").is_file():  # keep rows of earlier runs (other stages/domains)

@@ -24,6 +24,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--lr", type=float, default=None, help="learning rate (default 1e-4)")
     p.add_argument("--decoder-layers", type=int, default=2, help="embedded model: decoder depth (1-6)")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--threads", type=int, default=None, help="torch CPU threads (1 is best on a busy machine)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -33,7 +34,7 @@ def run(args: argparse.Namespace) -> int:
 
     cfg = TrainConfig(domain=args.domain, train_file=args.train, out_dir=args.out, base_model=args.base_model,
                       labels=args.labels, max_steps=args.max_steps, max_minutes=args.max_minutes,
-                      batch_size=args.batch_size, decoder_layers=args.decoder_layers, seed=args.seed,
+                      batch_size=args.batch_size, decoder_layers=args.decoder_layers, seed=args.seed, num_threads=args.threads,
                       progress=not args.quiet)
     if args.epochs is not None:
         cfg.epochs = args.epochs

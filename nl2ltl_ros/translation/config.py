@@ -57,8 +57,14 @@ class TrainConfig:
     # seen words' vectors would move them away from the unseen ones.  It also
     # skips a dense 30k x 384 gradient and optimizer update per step.
     freeze_embeddings: bool = True
+    # spelled-out cardinals → digits in the input (see text_normalization.py)
+    normalize_numbers: bool = True
     logging_steps: int = 25
     progress: bool = True
+    # torch intra-op threads; None keeps torch's default.  On a CPU shared with
+    # other jobs, 1 is several times faster than 2 (OpenMP threads that wait
+    # on each other at every barrier lose most of their time slices).
+    num_threads: Optional[int] = None
 
     def validate(self) -> "TrainConfig":
         self.train_file, self.out_dir = Path(self.train_file), Path(self.out_dir)

@@ -30,6 +30,7 @@ class Manifest:
     data: dict = field(default_factory=dict)      # file, sha256, rows
     training: dict = field(default_factory=dict)  # steps, seconds, loss, status, config
     format_version: int = FORMAT_VERSION
+    input_normalization: str = ""                 # text_normalization scheme used in training
 
     def write(self, model_dir: Path) -> Path:
         path = Path(model_dir) / MANIFEST_NAME

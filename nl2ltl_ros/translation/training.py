@@ -23,6 +23,7 @@ from .config import EMBEDDED, LabelType, TrainConfig
 from .data import load_examples
 from .label_codec import label_vocabulary
 from .manifest import Manifest, file_sha256
+from .text_normalization import NUMBER_WORDS, normalize_command
 
 
 class TrainStatus(str, enum.Enum):
@@ -88,6 +89,8 @@ def train(config: TrainConfig) -> TrainResult:
     syntax = LabelType(cfg.labels).value
     examples = load_examples(cfg.train_file, domain)
     words = label_vocabulary(domain, syntax)
+    if cfg.num_threads:
+        torch.set_num_threads(cfg.num_threads)
     random.seed(cfg.seed)
     torch.manual_seed(cfg.seed)
     if cfg.base_model == EMBEDDED:
@@ -98,9 +101,10 @@ def train(config: TrainConfig) -> TrainResult:
         model, tokenizer = load_seq2seq(cfg.base_model)
         codec = subword_codec(model, tokenizer, words)
 
+    scheme = NUMBER_WORDS if cfg.normalize_numbers else ""
     encoded = []
     for ex in examples:
-        src = tokenizer(ex.natural, truncation=True, max_length=cfg.max_source_tokens)["input_ids"]
+        src = tokenizer(normalize_command(ex.natural, scheme), truncation=True, max_length=cfg.max_source_tokens)["input_ids"]
         encoded.append({"input_ids": src, "labels": codec.encode(domain.print(ex.formula, syntax))})
     max_label = max(len(codec.encode(domain.print(f, syntax))) for f in domain.formulas)
 
@@ -131,7 +135,7 @@ def train(config: TrainConfig) -> TrainResult:
     status = TrainStatus.TIME_BUDGET if budget.hit else TrainStatus.COMPLETED
     manifest = Manifest(
         domain=domain.name, labels=syntax, base_model=cfg.base_model, codec=codec.to_dict(),
-        max_label_tokens=max_label, max_source_tokens=cfg.max_source_tokens,
+        max_label_tokens=max_label, max_source_tokens=cfg.max_source_tokens, input_normalization=scheme,
         data={"file": str(cfg.train_file), "sha256": file_sha256(cfg.train_file), "rows": len(examples)},
         training={"status": status.value, "steps": trainer.state.global_step,
                   "epochs": round(float(trainer.state.epoch or 0.0), 3), "seconds": round(seconds, 1),

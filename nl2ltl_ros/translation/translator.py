@@ -26,6 +26,7 @@ from .errors import ModelLoadError
 from .label_codec import codec_from_dict
 from .manifest import Manifest
 from .results import Candidate, TranslationResult, TranslationStatus
+from .text_normalization import normalize_command
 
 TextLike = Union[str, bytes]
 
@@ -102,7 +103,8 @@ class Translator:
             try:
                 with self._lock:
                     beams = generate_beams(
-                        self.model, self.tokenizer, self.codec, [cleaned[i][0] for i in chunk],
+                        self.model, self.tokenizer, self.codec,
+                        [normalize_command(cleaned[i][0], self.manifest.input_normalization) for i in chunk],
                         constraint=self.constraint, beam_size=self.config.beam_size,
                         max_new_tokens=self.max_new_tokens, max_source_tokens=self.config.max_source_tokens,
                         length_penalty=self.config.length_penalty)

@@ -1,0 +1,82 @@
+"""Per-command translation latency of a trained model, by beam size and decoding.
+
+Translates golden-dev commands one at a time (as the ROS node does) and
+reports p50/p90 latency for beams 1/5/10 under trie, grammar and unconstrained
+decoding, plus the trie's overhead over unconstrained decoding at the same beam.
+Targets (issue 4): p50 <= 30 ms at beam 1; trie overhead <= 10%.
+
+    python benchmarks/translator_latency.py --model ~/.cache/nl2ltl_ros/table1/drone-syn-aug-raw
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import sys
+import time
+from pathlib import Path
+
+os.environ.setdefault("HF_HUB_OFFLINE", "1")
+REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO))
+
+from nl2ltl_ros.translation import Translator, TranslatorConfig  # noqa: E402
+from nl2ltl_ros.translation.data import read_jsonl  # noqa: E402
+
+
+def pct(xs, q):
+    xs = sorted(xs)
+    return xs[min(len(xs) - 1, int(q * len(xs)))]
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--model", type=Path, default=Path.home() / ".cache" / "nl2ltl_ros" / "table1" / "drone-syn-aug-raw")
+    ap.add_argument("--datasets", type=Path, default=REPO.parent / "shared" / "datasets")
+    ap.add_argument("--n", type=int, default=100, help="commands per setting")
+    ap.add_argument("--beams", type=int, nargs="+", default=[1, 5, 10])
+    ap.add_argument("--decodings", nargs="+", default=["none", "trie", "grammar"])
+    ap.add_argument("--out", type=Path, default=REPO / "benchmarks" / "results" / "translator" / "latency")
+    args = ap.parse_args()
+    from tqdm import tqdm
+
+    probe = Translator.load(args.model, TranslatorConfig(beam_size=1, top_k=1))
+    rows = read_jsonl(args.datasets / probe.domain.name / "golden-dev.jsonl")
+    texts = [r["natural"] for r in rows][: args.n]
+    out = {"model": str(args.model), "n": len(texts), "load_average_start": os.getloadavg(), "settings": []}
+    bar = tqdm(total=len(args.beams) * len(args.decodings), desc="latency", unit="setting")
+    for beam in args.beams:
+        for dec in args.decodings:
+            tr = Translator.load(args.model, TranslatorConfig(decoding=dec, beam_size=beam, top_k=min(5, beam)))
+            tr.translate_batch(texts[:5])  # warm-up (and constraint caches, as in a long-running node)
+            ms = []
+            for t in texts:
+                t0 = time.perf_counter()
+                tr.translate(t)
+                ms.append(1000 * (time.perf_counter() - t0))
+            out["settings"].append({"beam": beam, "decoding": dec, "p50_ms": round(statistics.median(ms), 2),
+                                    "p90_ms": round(pct(ms, 0.9), 2), "mean_ms": round(statistics.mean(ms), 2)})
+            bar.update(1)
+    bar.close()
+    out["load_average_end"] = os.getloadavg()
+    p50 = {(s["beam"], s["decoding"]): s["p50_ms"] for s in out["settings"]}
+    lines = ["| beam | decoding | p50 ms | p90 ms | overhead vs none (p50) |", "|---|---|---|---|---|"]
+    for s in out["settings"]:
+        base = p50.get((s["beam"], "none"))
+        over = f"{100 * (s['p50_ms'] / base - 1):+.1f}%" if base and s["decoding"] != "none" else ""
+        s["overhead_vs_none"] = over
+        lines.append(f"| {s['beam']} | {s['decoding']} | {s['p50_ms']} | {s['p90_ms']} | {over} |")
+    lines.append(f"\nModel {args.model.name}, {len(texts)} golden-dev commands one at a time, torch threads "
+                 f"default; load average {out['load_average_start'][0]:.1f} → {out['load_average_end'][0]:.1f} "
+                 "(other jobs share the 2 cores).")
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.with_suffix(".json").write_text(json.dumps(out, indent=2) + "\n")
+    args.out.with_suffix(".md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
