@@ -49,27 +49,33 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _processes(args: argparse.Namespace) -> int:
-    import time
+    import signal
+    import threading
 
     from ..ros.bringup import spawn_nodes
 
+    stop = threading.Event()
+    old = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
     extra = ["-p", f"model_dir:={args.model_dir}"] if args.model_dir else []
     procs = spawn_nodes(args.translator_params, args.planner_params, translator_extra=extra)
     print(f"started translator_node (pid {procs[0].pid}) and planner_node (pid {procs[1].pid}); Ctrl-C stops",
           flush=True)
     try:
-        while all(p.poll() is None for p in procs):
-            time.sleep(0.5)
-    except KeyboardInterrupt:
-        pass
+        while not stop.wait(0.5) and all(p.poll() is None for p in procs):
+            pass
     finally:
-        for p in procs:
+        for p in procs:  # forward the stop as SIGINT: the nodes shut down cleanly
             if p.poll() is None:
-                p.terminate()
+                p.send_signal(signal.SIGINT)
         for p in procs:
             try:
-                p.wait(timeout=10)
+                p.wait(timeout=15)
             except Exception:  # noqa: BLE001
                 p.kill()
-    bad = [p.returncode for p in procs if p.returncode not in (0, -15, None)]
-    return 1 if bad else 0
+                p.wait()
+        for sig, h in old.items():
+            signal.signal(sig, h)
+    failed = [p for p in procs if p.returncode not in (0, -signal.SIGINT, -signal.SIGTERM)]
+    for p in failed:
+        print(f"error: {p.args[0]} exited with {p.returncode}", file=sys.stderr)
+    return 1 if failed or not stop.is_set() else 0

@@ -46,7 +46,7 @@ def run(args: argparse.Namespace) -> int:
     spinner = threading.Thread(target=spin, daemon=True)
     spinner.start()
     try:
-        if not client.wait_for_nodes(timeout=min(args.timeout, 15.0), planner=not args.no_plan):
+        if not client.wait_for_nodes(timeout=args.timeout, planner=not args.no_plan):
             print("error: no translator_node (and planner_node) found; start them with `nl2ltl-ros bringup`",
                   file=sys.stderr)
             return 1

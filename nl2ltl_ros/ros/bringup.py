@@ -52,8 +52,11 @@ class Session:
                  translator_overrides: Sequence = (), planner_overrides: Sequence = (),
                  nodes: Sequence[str] = ("translator", "planner"), client: bool = True,
                  num_threads: int = 4, domain_id: Optional[int] = None) -> None:
+        from rclpy.signals import SignalHandlerOptions
+
         self.context = rclpy.Context()
-        rclpy.init(context=self.context, domain_id=domain_id)
+        # no rclpy signal handlers: Ctrl-C belongs to the program embedding the session
+        rclpy.init(context=self.context, domain_id=domain_id, signal_handler_options=SignalHandlerOptions.NO)
         self.nodes: list = []
         self.translator_node = self.planner_node = None
         try:
@@ -95,10 +98,19 @@ class Session:
             pass
 
     def spin_forever(self) -> None:
+        """Spin (in the background thread) until SIGINT or SIGTERM."""
+        import signal
+
+        stop = threading.Event()
+        old = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
         try:
-            self.executor.spin()
-        except KeyboardInterrupt:
-            pass
+            if self._thread is None:
+                self.start()
+            while not stop.wait(0.2) and self._thread.is_alive():
+                pass
+        finally:
+            for sig, h in old.items():
+                signal.signal(sig, h)
 
     def close(self) -> None:
         try:

@@ -214,7 +214,10 @@ def main(args=None) -> int:
         except ConfigError as e:
             return _fail(f"invalid parameters: {e}")
         except Exception as e:  # noqa: BLE001 - ModelLoadError and whatever loading raises
-            return _fail(f"cannot load the translation model: {e}")
+            if not rclpy.ok():  # stopped (Ctrl-C) while loading: not a model problem
+                return 0
+            return _fail(f"cannot load the translation model: {e} (set the model_dir parameter, or run "
+                         "`nl2ltl-ros demo` once to train the default embedded model)")
         executor = MultiThreadedExecutor(num_threads=2)
         executor.add_node(node)
         try:

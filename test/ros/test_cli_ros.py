@@ -64,3 +64,30 @@ def test_cached_model_is_not_retrained(tmp_path, monkeypatch):
     (d / model.STAMP).write_text("{}")
     rep = model.ensure_model("drone", d, max_minutes=0.01)
     assert rep.trained is False and rep.model_dir == d
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("mode", [[], ["--processes"]], ids=["one-process", "two-processes"])
+def test_bringup_then_send_then_ctrl_c(mode, tiny_model, tmp_path):
+    import signal
+
+    from conftest import write_params
+
+    tp = write_params(tmp_path / "t.yaml", "translator_node", model_dir=str(tiny_model), confidence_threshold=0.0)
+    pp = write_params(tmp_path / "p.yaml", "planner_node", horizon=12, time_limit=5.0)
+    bring = subprocess.Popen(CLI + ["bringup", "--translator-params", str(tp), "--planner-params", str(pp)] + mode,
+                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        out = subprocess.run(CLI + ["send", "go to the blue room", "--timeout", "90"], capture_output=True,
+                             text=True, timeout=150)
+        assert "translation ok" in out.stdout, out.stdout + out.stderr
+        assert out.returncode in (0, 1) and "plan        " in out.stdout  # 1: the tiny model's formula may be infeasible
+    finally:
+        bring.send_signal(signal.SIGINT)
+        try:
+            log = bring.communicate(timeout=40)[0]
+        except subprocess.TimeoutExpired:
+            bring.kill()
+            log = bring.communicate()[0]
+            pytest.fail("bringup did not stop on Ctrl-C:\n" + log[-2000:])
+    assert bring.returncode == 0, log[-2000:]
