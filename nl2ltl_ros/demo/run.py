@@ -150,6 +150,8 @@ def run_demo(*, model_dir: Optional[Path], commands=COMMANDS, rrd: Optional[Path
     if rrd or spawn:
         from ..viz import PlanRecording
 
+        if spawn and not rrd:
+            _analytics_off()
         rec = PlanRecording(planner.world, rrd, spawn=spawn and not rrd)
         for r in rows:
             rec.add_plan(r["command"], r["ltl"], r["_plan"], confidence=r["confidence"],
@@ -181,4 +183,15 @@ def _spawn_viewer(rrd: Path, log) -> None:
     if not Path(exe).exists() or not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
         log("no rerun viewer / display here; open the recording elsewhere with `rerun FILE`")
         return
+    _analytics_off()
     subprocess.Popen([exe, str(rrd)], start_new_session=True)
+
+
+def _analytics_off() -> None:
+    """rerun's viewer collects usage analytics unless opted out; `rerun analytics disable` opts out."""
+    import shutil
+    import subprocess
+
+    exe = shutil.which("rerun") or str(Path(sys.executable).with_name("rerun"))
+    if Path(exe).exists():
+        subprocess.run([exe, "analytics", "disable"], capture_output=True, timeout=30)
