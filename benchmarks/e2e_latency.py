@@ -87,8 +87,11 @@ def main() -> int:
 
     pdata = yaml.safe_load((config_dir() / "planner.yaml").read_text())
     pdata["planner_node"]["ros__parameters"].update(pover)
+    import tempfile
+
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    pfile = args.out.parent / "_planner_params.yaml"
+    scratch = Path(tempfile.mkdtemp(prefix="e2e_"))
+    pfile = scratch / "planner.yaml"
     pfile.write_text(yaml.safe_dump(pdata))
 
     from rclpy.parameter import Parameter
@@ -103,7 +106,7 @@ def main() -> int:
     procs, t_start = [], time.perf_counter()
     if args.processes:
         procs = spawn_nodes(None, str(pfile), translator_extra=textra,
-                            stdout=open(args.out.parent / "_nodes.log", "w"), stderr=-2)
+                            stdout=open(scratch / "nodes.log", "w"), stderr=-2)
         session = Session(nodes=())
     else:
         session = Session(planner_params=str(pfile), translator_overrides=tover)
