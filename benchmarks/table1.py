@@ -52,8 +52,8 @@ ROW_NAMES = {
 }
 # Epochs per corpus size: small corpora need many passes, drone's 5900 rows few.
 EPOCHS = {("drone", "syn-aug"): 2.5, ("drone", "syn"): 8, ("cleanup", "syn-aug"): 15, ("cleanup", "syn"): 60,
-          ("pick", "syn-aug"): 60, ("pick", "syn"): 100, ("drone", "golden"): 8, ("cleanup", "golden"): 10,
-          ("pick", "golden"): 40}
+          ("pick", "syn-aug"): 60, ("pick", "syn"): 100, ("drone", "golden"): 3, ("cleanup", "golden"): 8,
+          ("pick", "golden"): 20}
 
 
 def trained(args, domain, corpus, labels, train_file, tag=None, epochs=None):

@@ -38,9 +38,13 @@ def main() -> int:
     ap.add_argument("--n", type=int, default=100, help="commands per setting")
     ap.add_argument("--beams", type=int, nargs="+", default=[1, 5, 10])
     ap.add_argument("--decodings", nargs="+", default=["none", "trie", "grammar"])
+    ap.add_argument("--threads", type=int, default=1, help="torch threads (1: robust when other jobs share the CPU)")
     ap.add_argument("--out", type=Path, default=REPO / "benchmarks" / "results" / "translator" / "latency")
     args = ap.parse_args()
+    import torch
     from tqdm import tqdm
+
+    torch.set_num_threads(args.threads)
 
     probe = Translator.load(args.model, TranslatorConfig(beam_size=1, top_k=1))
     rows = read_jsonl(args.datasets / probe.domain.name / "golden-dev.jsonl")
@@ -51,25 +55,30 @@ def main() -> int:
         for dec in args.decodings:
             tr = Translator.load(args.model, TranslatorConfig(decoding=dec, beam_size=beam, top_k=min(5, beam)))
             tr.translate_batch(texts[:5])  # warm-up (and constraint caches, as in a long-running node)
-            ms = []
+            ms, cpu = [], []
             for t in texts:
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), time.process_time()
                 tr.translate(t)
                 ms.append(1000 * (time.perf_counter() - t0))
+                cpu.append(1000 * (time.process_time() - c0))
+            # CPU time of the (single-threaded) process: what the wall time would be on an idle core
             out["settings"].append({"beam": beam, "decoding": dec, "p50_ms": round(statistics.median(ms), 2),
+                                    "p50_cpu_ms": round(statistics.median(cpu), 2),
                                     "p90_ms": round(pct(ms, 0.9), 2), "mean_ms": round(statistics.mean(ms), 2)})
             bar.update(1)
     bar.close()
     out["load_average_end"] = os.getloadavg()
     p50 = {(s["beam"], s["decoding"]): s["p50_ms"] for s in out["settings"]}
-    lines = ["| beam | decoding | p50 ms | p90 ms | overhead vs none (p50) |", "|---|---|---|---|---|"]
+    lines = ["| beam | decoding | p50 wall ms | p90 wall ms | p50 CPU ms (1 thread) | overhead vs none (p50 CPU) |",
+             "|---|---|---|---|---|---|"]
+    cpu50 = {(s["beam"], s["decoding"]): s["p50_cpu_ms"] for s in out["settings"]}
     for s in out["settings"]:
-        base = p50.get((s["beam"], "none"))
-        over = f"{100 * (s['p50_ms'] / base - 1):+.1f}%" if base and s["decoding"] != "none" else ""
+        base = cpu50.get((s["beam"], "none"))
+        over = f"{100 * (s['p50_cpu_ms'] / base - 1):+.1f}%" if base and s["decoding"] != "none" else ""
         s["overhead_vs_none"] = over
-        lines.append(f"| {s['beam']} | {s['decoding']} | {s['p50_ms']} | {s['p90_ms']} | {over} |")
-    lines.append(f"\nModel {args.model.name}, {len(texts)} golden-dev commands one at a time, torch threads "
-                 f"default; load average {out['load_average_start'][0]:.1f} → {out['load_average_end'][0]:.1f} "
+        lines.append(f"| {s['beam']} | {s['decoding']} | {s['p50_ms']} | {s['p90_ms']} | {s['p50_cpu_ms']} | {over} |")
+    lines.append(f"\nModel {args.model.name}, {len(texts)} golden-dev commands one at a time, {args.threads} torch "
+                 f"thread(s); load average {out['load_average_start'][0]:.1f} → {out['load_average_end'][0]:.1f} "
                  "(other jobs share the 2 cores).")
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.with_suffix(".json").write_text(json.dumps(out, indent=2) + "\n")

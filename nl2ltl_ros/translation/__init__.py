@@ -3,7 +3,7 @@ decoding, confidence, evaluation.  The only package that imports torch and
 transformers, and only inside functions, so importing it stays cheap."""
 
 from .config import EMBEDDED, DecodingMode, LabelType, TrainConfig, TranslatorConfig
-from .errors import ModelLoadError
+from .results import ModelLoadError
 from .results import Candidate, TranslationResult, TranslationStatus
 from .training import TrainResult, TrainStatus, train
 from .translator import Translator

@@ -16,7 +16,7 @@ import contextlib
 import os
 from pathlib import Path
 
-from .errors import ModelLoadError
+from .results import ModelLoadError
 from .label_codec import SubwordCodec, WordCodec
 
 

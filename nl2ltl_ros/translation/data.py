@@ -1,4 +1,5 @@
-"""Training and evaluation data: JSON Lines rows → (natural, gold formula).
+"""Training and evaluation data: JSON Lines rows → (natural, gold formula),
+and the input normalisation applied identically at training and translation.
 
 Rows carry ``natural`` and the formula as ``raw_ltl`` (raw syntax) or
 ``canonical``; the gold formula is parsed, then printed again in the label
@@ -9,6 +10,7 @@ quirks such as cleanup's double spaces disappear).
 from __future__ import annotations
 
 import json
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -65,3 +67,25 @@ def load_examples(path: Path, domain: Domain) -> list[Example]:
     if not out:
         raise ValueError(f"{path} has no rows")
     return out
+
+
+# --- input normalisation ---------------------------------------------------
+# People write "landmark three" where the synthetic corpora say "landmark 3"
+# (drone golden-dev: every landmark command spells the number, the paper's
+# syn-aug almost never does).  The tokenizer sees "three" and "3" as unrelated
+# tokens, so spelled-out cardinals are mapped to digits before encoding.  A
+# model records the normaliser it was trained with in its manifest
+# (``input_normalization``) and the translator applies exactly that one.
+NUMBER_WORDS = "number_words"
+_CARDINALS = {w: str(i) for i, w in enumerate(
+    "zero one two three four five six seven eight nine ten eleven twelve".split())}
+_PATTERN = re.compile(r"\b(" + "|".join(_CARDINALS) + r")\b", re.IGNORECASE)
+
+
+def normalize_command(text: str, scheme: str) -> str:
+    """``text`` under ``scheme`` ("" = unchanged, "number_words" = cardinals → digits)."""
+    if not scheme:
+        return text
+    if scheme != NUMBER_WORDS:
+        raise ValueError(f"unknown input normalisation {scheme!r}")
+    return _PATTERN.sub(lambda m: _CARDINALS[m.group(1).lower()], text)

@@ -13,7 +13,7 @@ import json
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from .errors import ModelLoadError
+from .results import ModelLoadError
 
 MANIFEST_NAME = "nl2ltl_manifest.json"
 FORMAT_VERSION = 1

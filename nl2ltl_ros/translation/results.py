@@ -1,4 +1,4 @@
-"""Typed translation results."""
+"""Typed translation results, and the package's one error type."""
 
 from __future__ import annotations
 
@@ -52,3 +52,7 @@ class TranslationResult:
             "candidates": [c.to_dict() for c in self.candidates], "latency_ms": self.latency_ms,
             "error": self.error, "model": self.model,
         }
+
+
+class ModelLoadError(RuntimeError):
+    """A model folder, hub id or base model could not be loaded (the message says why)."""

@@ -20,10 +20,9 @@ from typing import Optional
 from ..domain import load_domain
 from .base_models import build_embedded, load_seq2seq, subword_codec
 from .config import EMBEDDED, LabelType, TrainConfig
-from .data import load_examples
 from .label_codec import label_vocabulary
 from .manifest import Manifest, file_sha256
-from .text_normalization import NUMBER_WORDS, normalize_command
+from .data import NUMBER_WORDS, load_examples, normalize_command
 
 
 class TrainStatus(str, enum.Enum):
@@ -129,8 +128,10 @@ def train(config: TrainConfig) -> TrainResult:
     cfg.out_dir.mkdir(parents=True, exist_ok=True)
     model.generation_config.max_length = max_label + 1
     trainer.save_model(str(cfg.out_dir))  # save_pretrained: safetensors + config + generation config
-    tokenizer.save_pretrained(str(cfg.out_dir))
-    shutil.rmtree(scratch, ignore_errors=True)
+    main_process = trainer.is_world_process_zero()  # under torchrun/accelerate only rank 0 writes
+    if main_process:
+        tokenizer.save_pretrained(str(cfg.out_dir))
+        shutil.rmtree(scratch, ignore_errors=True)
     losses = [h["loss"] for h in trainer.state.log_history if "loss" in h]
     status = TrainStatus.TIME_BUDGET if budget.hit else TrainStatus.COMPLETED
     manifest = Manifest(
@@ -143,6 +144,7 @@ def train(config: TrainConfig) -> TrainResult:
                   "final_loss": losses[-1] if losses else None, "mean_loss": out.training_loss,
                   "config": {k: str(v) for k, v in asdict(cfg).items()}},
     )
-    manifest.write(cfg.out_dir)
+    if main_process:
+        manifest.write(cfg.out_dir)
     return TrainResult(status, cfg.out_dir, trainer.state.global_step, float(trainer.state.epoch or 0.0),
                        seconds, manifest.training["final_loss"], len(examples), manifest)

@@ -22,11 +22,11 @@ from .base_models import check_model_dir, quiet_transformers
 from .config import DecodingMode, TranslatorConfig
 from .constraints import make_constraint
 from .decoding import generate_beams
-from .errors import ModelLoadError
+from .results import ModelLoadError
 from .label_codec import codec_from_dict
 from .manifest import Manifest
 from .results import Candidate, TranslationResult, TranslationStatus
-from .text_normalization import normalize_command
+from .data import normalize_command
 
 TextLike = Union[str, bytes]
 
