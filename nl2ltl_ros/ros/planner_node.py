@@ -88,6 +88,8 @@ PLANNER_SPECS = {
     "loop": ParamSpec("Loop-back step: auto (hover, else free), hover (end hovering), free",
                       choices=("auto", "hover", "free")),
     "polish": ParamSpec("Re-solve the LP with the binaries fixed after an early stop"),
+    "continuous_semantics": ParamSpec("X-free formulas: hold the formula on the continuous path between "
+                                      "knots too, not only at the knots"),
 }
 
 

@@ -14,16 +14,19 @@ from pathlib import Path
 
 import pytest
 
-pytest.importorskip("rclpy")
 sys.path.insert(0, str(Path(__file__).parent))
-
-from fakes import FakePlanner, FakeTranslator  # noqa: E402
-
-from nl2ltl_ros.ros.bringup import Session  # noqa: E402
+try:
+    import rclpy  # noqa: F401
+except ImportError:  # no ROS 2 here: skip this folder instead of failing collection
+    collect_ignore_glob = ["test_*.py"]
 
 
 @pytest.fixture
 def session_factory():
+    from fakes import FakePlanner, FakeTranslator
+
+    from nl2ltl_ros.ros.bringup import Session
+
     made = []
 
     def make(**kw):
