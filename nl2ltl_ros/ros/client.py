@@ -24,6 +24,7 @@ from .convert import from_time
 from .qos import command_qos, result_reader_qos
 
 PLAN_DONE = ("optimal", "feasible", "infeasible", "timeout", "error")
+PATH_GRACE_S = 2.0  # how long a status waits for its Path
 
 
 @dataclass
@@ -60,7 +61,7 @@ class CommandClient(Node):
         self._pub = self.create_publisher(String, "command", command_qos())
         self.create_subscription(String, "ltl", self._on_ltl, result_reader_qos())
         self.create_subscription(String, "plan_status", self._on_status, result_reader_qos())
-        self.create_subscription(Path, "plan", self._on_path, result_reader_qos(depth=16))
+        self.create_subscription(Path, "plan", self._on_path, result_reader_qos(depth=64))
 
     # --- sending --------------------------------------------------------------------------------
     def wait_for_nodes(self, timeout: float = 10.0, planner: bool = True, translator: bool = True) -> bool:
@@ -160,7 +161,9 @@ class CommandClient(Node):
             if a is None or not a.done(plan):
                 return False
             st = a.status
-            return not (plan and st and st.get("path_stamp") is not None and a.path is None)
+            waiting_path = plan and st and st.get("path_stamp") is not None and a.path is None
+            # a Path overwritten in the reader's queue before it was taken is not waited for forever
+            return not waiting_path or time.monotonic() - a.planned_at > PATH_GRACE_S
 
         with self._cv:
             while not ready():
