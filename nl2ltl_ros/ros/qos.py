@@ -29,3 +29,25 @@ def latched_qos(depth: int = 1) -> QoSProfile:
 
 def result_reader_qos(depth: int = COMMAND_DEPTH) -> QoSProfile:
     return latched_qos(depth)
+
+
+# topic -> (message type, QoS of its publisher, what it carries); the contract in one place
+TOPICS = {
+    "command": ("std_msgs/msg/String", command_qos,
+                "English text, or JSON {id, command} (msg_schemas/command.schema.json)"),
+    "ltl": ("std_msgs/msg/String", latched_qos,
+            "translation JSON (msg_schemas/translation.schema.json)"),
+    "plan": ("nav_msgs/msg/Path", latched_qos, "the trajectory, frame map, stamps t0 + k*dt"),
+    "plan_status": ("std_msgs/msg/String", latched_qos,
+                    "plan status JSON (msg_schemas/plan_status.schema.json)"),
+    "regions": ("visualization_msgs/msg/MarkerArray", latched_qos, "the world's AP regions, for RViz"),
+}
+
+
+def describe() -> str:
+    """The topic table as text (README, ``--help``)."""
+    rows = []
+    for name, (typ, qos, what) in TOPICS.items():
+        q = qos()
+        rows.append(f"{name:12s} {typ:36s} {q.durability.name.lower():15s} depth {q.depth:<5d} {what}")
+    return "\n".join(rows)

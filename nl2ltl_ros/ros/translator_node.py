@@ -102,6 +102,9 @@ class TranslatorNode(Node):
             translator = Translator.load(model_dir, self.translator_config)
         else:
             self.translator_config = getattr(translator, "config", None)
+        dom = getattr(getattr(translator, "domain", None), "name", None)
+        if dom is not None and dom != self.settings.domain:
+            raise ConfigError(f"parameter domain={self.settings.domain!r} but the model was trained for {dom!r}")
         self.translator = translator
         self.model_name = str(getattr(translator, "name", "") or type(translator).__name__)
         self._queue: collections.deque = collections.deque()

@@ -124,3 +124,20 @@ def test_bare_formula_on_ltl_is_planned(session_factory):
     st = [a.status for a in s.client.answers.values() if a.status]
     assert st and st[0]["status"] == "optimal" and st[0]["ltl"] == "F ( blue_room )"
     assert json.loads(json.dumps(st[0])) == st[0]
+
+
+def test_publishers_use_the_documented_qos(session_factory):
+    from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
+
+    from nl2ltl_ros.ros.qos import TOPICS
+
+    s = session_factory()
+    for topic, (typ, qos, _what) in TOPICS.items():
+        infos = s.client.get_publishers_info_by_topic(topic)
+        ours = [i for i in infos if i.node_name in ("translator_node", "planner_node", "nl2ltl_client")]
+        assert ours, topic
+        want = qos()
+        for i in ours:
+            assert i.topic_type == typ
+            assert i.qos_profile.durability == want.durability and i.qos_profile.reliability == ReliabilityPolicy.RELIABLE
+    assert TOPICS["ltl"][1]().durability == DurabilityPolicy.TRANSIENT_LOCAL

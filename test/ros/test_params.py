@@ -115,3 +115,10 @@ def test_run_time_change_applies_when_valid(ctx):
         assert res[0].successful and node.settings.queue_size == 5
     finally:
         node.destroy_node()
+
+
+def test_domain_must_match_the_model(ctx):
+    from nl2ltl_ros.ros.translator_node import TranslatorNode
+
+    with pytest.raises(ConfigError, match="trained for 'drone'"):
+        TranslatorNode(FakeTranslator(), context=ctx, parameter_overrides=[Parameter("domain", value="cleanup")])
