@@ -54,16 +54,18 @@ NODE_SPECS = {
     "max_command_chars": ParamSpec("Longer commands are answered with an error", 1, 1_000_000),
     "queue_size": ParamSpec("Commands waiting for the model; beyond it new ones get an error", 1, 100_000),
 }
+# the model's settings are fixed once it is loaded (read-only); the node's own ones change live
 TRANSLATOR_SPECS = {
     "decoding": ParamSpec("Decoding: trie (only the domain's formulas), grammar (any well-formed "
-                          "formula over its APs), none (unconstrained)", choices=("trie", "grammar", "none")),
-    "beam_size": ParamSpec("Beam width of the decoder", 1, 64),
-    "top_k": ParamSpec("Candidates reported with each answer (for clarification)", 1, 50),
-    "confidence_threshold": ParamSpec("Below this confidence the answer is status clarify", 0.0, 1.0),
-    "max_input_chars": ParamSpec("Longest input the model reads", 1, 1_000_000),
-    "max_source_tokens": ParamSpec("Input tokens kept by the tokenizer", 4, 512),
-    "length_penalty": ParamSpec("Beam length penalty (0: plain log-probability)", -10.0, 10.0),
-    "num_threads": ParamSpec("torch intra-op threads; 0 = torch's default", 0, 64, none_as=0),
+                          "formula over its APs), none (unconstrained)", choices=("trie", "grammar", "none"),
+                          read_only=True),
+    "beam_size": ParamSpec("Beam width of the decoder", 1, 64, read_only=True),
+    "top_k": ParamSpec("Candidates reported with each answer (for clarification)", 1, 50, read_only=True),
+    "confidence_threshold": ParamSpec("Below this confidence the answer is status clarify", 0.0, 1.0, read_only=True),
+    "max_input_chars": ParamSpec("Longest input the model reads", 1, 1_000_000, read_only=True),
+    "max_source_tokens": ParamSpec("Input tokens kept by the tokenizer", 4, 512, read_only=True),
+    "length_penalty": ParamSpec("Beam length penalty (0: plain log-probability)", -10.0, 10.0, read_only=True),
+    "num_threads": ParamSpec("torch intra-op threads; 0 = torch's default", 0, 64, none_as=0, read_only=True),
 }
 
 
