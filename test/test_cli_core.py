@@ -26,7 +26,7 @@ def test_ltl_all_syntaxes_json():
     out = json.loads(r.stdout)
     assert out["infix"] == "F ( blue_room & F ( green_room ) )"
     assert out["canonical"] == "finally ( and ( the blue room , finally ( the green room ) ) )"
-    assert out["spot"].replace(" ", "") in ("F(blue_room&Fgreen_room)",)
+    assert out["spot"] == "F(blue_room & F(green_room))"
 
 
 @pytest.mark.parametrize("args", [

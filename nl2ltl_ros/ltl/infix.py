@@ -45,12 +45,19 @@ class InfixStyle:
     bare_negated_atom_under: frozenset = frozenset()
     bracket_atom_operands_of: frozenset = frozenset()
     spaced: bool = True
+    spot_safe_atoms: bool = False
 
     def symbol(self, op: Op) -> str:
         return self.symbols.get(op, OP_SPECS[op].infix[0])
 
 
-SPOT_STYLE = InfixStyle(spaced=False)
+#: Spot's syntax, written so that Spot and :func:`parse_infix` read it alike:
+#: full brackets after unary operators and every atom that is not a plain
+#: lower-case identifier double-quoted (Spot's own compact ``Fred_room`` is
+#: ambiguous to any reader that does not know the APs).
+SPOT_STYLE = InfixStyle(spaced=False, spot_safe_atoms=True)
+_SPOT_PLAIN = re.compile(r"[a-z_][a-z0-9_]*")
+_SPOT_KEYWORDS = frozenset({"true", "false", "xor"})
 
 
 def _tokenize(text: str) -> list[tuple[str, str, int]]:
@@ -193,9 +200,12 @@ def parse_infix(text: str, known_atoms: Optional[Collection[str]] = None) -> For
     return f
 
 
-def atom_token(name: str) -> str:
+def atom_token(name: str, spot_safe: bool = False) -> str:
     """An atom as the infix syntax writes it (quoted when it would not lex as itself)."""
-    if _IDENT.fullmatch(name) and name not in RESERVED_WORDS:
+    if spot_safe:
+        if _SPOT_PLAIN.fullmatch(name) and name not in _SPOT_KEYWORDS:
+            return name
+    elif _IDENT.fullmatch(name) and name not in RESERVED_WORDS:
         return name
     return '"' + name.replace('"', "") + '"'
 
@@ -218,7 +228,7 @@ def print_infix(f: Formula, style: InfixStyle = InfixStyle()) -> str:
 
 def _emit(f: Formula, st: InfixStyle, parent: Optional[Op]) -> list[str]:
     if isinstance(f, Atom):
-        tok = atom_token(f.name)
+        tok = atom_token(f.name, st.spot_safe_atoms)
         return ["(", tok, ")"] if parent in st.bracket_atom_operands_of else [tok]
     if isinstance(f, Constant):
         return ["true" if f.value else "false"]

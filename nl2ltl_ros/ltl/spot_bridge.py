@@ -38,8 +38,12 @@ def to_spot(f: Formula):
 
 
 def to_spot_string(f: Formula) -> str:
-    """Spot's own rendering, e.g. ``F(blue_room & F green_room)``."""
-    return str(to_spot(f))
+    """Spot syntax that Spot and our infix parser read alike, e.g.
+    ``F(blue_room & F(green_room))`` (Spot's own ``str()`` would write
+    ``Fgreen_room``, which only a reader that knows the APs can split)."""
+    from .infix import SPOT_STYLE, print_infix
+
+    return print_infix(f, SPOT_STYLE)
 
 
 def from_spot(sf) -> Formula:

@@ -87,3 +87,13 @@ def test_finite_evaluation_matches_spot_ltlf(f, trace):
     end = " & ".join([f"!{n}" for n in NAMES] + ["!alive"])
     word = spot.parse_word("; ".join(steps + [f"cycle{{{end}}}"]))
     assert evaluate(f, trace) == spot.translate(ltl).intersects(word.as_automaton())
+
+
+@settings(max_examples=300, deadline=None)
+@given(formulas(["a", "b", "Fa", "X", "R", "true_x", "c1"]))
+def test_spot_string_reads_the_same_in_spot_and_our_parser(f):
+    from nl2ltl_ros.ltl import parse_infix, to_spot_string
+
+    text = to_spot_string(f)
+    assert spot.formula(text) == to_spot(f)
+    assert parse_infix(text) == f
