@@ -9,6 +9,7 @@ status, reason, times and model sizes.  Writes ``results.json``, ``table.md`` an
 
     nice python benchmarks/planner_bench.py                 # full run
     nice python benchmarks/planner_bench.py --sample 3 --horizons 20 40 --full-horizon 0   # quick
+    python benchmarks/planner_bench.py --replot           # table + plot from results.json
 """
 
 from __future__ import annotations
@@ -98,15 +99,38 @@ def summarize(records: list[dict]) -> dict:
     return out
 
 
-def table(summary: dict) -> str:
-    lines = ["| structure | T | n | planned+verified (optimal) | infeasible pre-check / solver | timeout | error "
+def common(records: list[dict]) -> list[dict]:
+    """Records of the formulas that were run at every horizon (the per-structure sample)."""
+    hs = {r["horizon"] for r in records}
+    seen = defaultdict(set)
+    for r in records:
+        seen[r["raw"]].add(r["horizon"])
+    return [r for r in records if seen[r["raw"]] == hs]
+
+
+def table(summary: dict, title: str = "") -> str:
+    lines = ([f"**{title}**", ""] if title else []) + ["| structure | T | n | planned+verified (optimal) | infeasible pre-check / solver | timeout | error "
              "| p50 s | p95 s | binaries (median) |", "|---|---|---|---|---|---|---|---|---|---|"]
     for v in summary.values():
         lines.append(f"| {v['structure']} | {v['horizon']} | {v['n']} | {v['planned_verified']} ({v['optimal']}) | "
                      f"{v['infeasible_precheck']} / {v['infeasible_solver']} | {v['timeout']} | {v['error']} | "
                      f"{v['p50_s']:.2f} | {v['p95_s']:.2f} | {v['binaries_median']:.0f} |")
-    return "\n".join(lines) + "\n\np50/p95: wall time of `Planner.plan` (build + solve + verify) over the formulas " \
-        "that reached the MILP; pre-check verdicts take < 10 ms and are left out.\n"
+    return "\n".join(lines) + "\n"
+
+
+NOTE = ("p50/p95: wall time of `Planner.plan` (build + solve + verify) over the formulas that reached the MILP; "
+        "pre-check verdicts take < 10 ms and are left out.\n")
+
+
+def report(records: list[dict], full_horizon: int) -> tuple[str, dict, dict]:
+    full = summarize([r for r in records if r["horizon"] == full_horizon])
+    samp = summarize(common(records))
+    text = ""
+    if full:
+        n = len({r["raw"] for r in records if r["horizon"] == full_horizon})
+        text += table(full, f"All {n} drone formulas at T = {full_horizon}") + "\n"
+    text += table(samp, "Per-structure sample at every horizon (same formulas; used for the plot)") + "\n" + NOTE
+    return text, full, samp
 
 
 def plot(summary: dict, path: Path) -> None:
@@ -125,7 +149,7 @@ def plot(summary: dict, path: Path) -> None:
         a1.plot(ts, [v["p95_s"] for v in rows], "x:", color=a1.lines[-1].get_color())
         a2.plot(ts, [v["binaries_median"] for v in rows], "o-", label=s)
     a1.set(xlabel="horizon T", ylabel="plan time [s] (p50 solid, p95 dotted)", yscale="log", title="time vs T")
-    a2.set(xlabel="horizon T", ylabel="binaries (median)", title="binaries vs T (linear)")
+    a2.set(xlabel="horizon T", ylabel="binaries (median)", title="binaries vs T (linear in T)")
     a1.legend(fontsize=7)
     a2.legend(fontsize=7)
     fig.tight_layout()
@@ -142,7 +166,11 @@ def main(argv=None) -> int:
     ap.add_argument("--time-limit", type=float, default=10.0)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", default="benchmarks/results/planner")
+    ap.add_argument("--replot", action="store_true", help="only rebuild table and plot from results.json")
     args = ap.parse_args(argv)
+    if args.replot:
+        replot(Path(args.out), args.full_horizon)
+        return 0
     formulas = load_formulas(args.data)
     by_s = defaultdict(list)
     for f in formulas:
@@ -173,11 +201,25 @@ def main(argv=None) -> int:
     summary = summarize(records)
     meta = {"cpu": platform.processor() or platform.machine(), "cores": os.cpu_count(), "args": vars(args),
             "config": PlannerConfig().to_dict()}
-    (out / "results.json").write_text(json.dumps({"meta": meta, "summary": summary, "records": records}, indent=1))
-    (out / "table.md").write_text(table(summary))
-    plot(summary, out / "scaling.png")
-    print(table(summary))
+    text, full, samp = report(records, args.full_horizon)
+    (out / "results.json").write_text(json.dumps({"meta": meta, "summary_full": full, "summary_sample": samp,
+                                                  "records": records}, indent=1))
+    (out / "table.md").write_text(text)
+    plot(samp, out / "scaling.png")
+    print(text)
     return 0
+
+
+def replot(out: Path, full_horizon: int) -> None:
+    """Rebuild table.md and scaling.png from an existing results.json."""
+    d = json.loads((out / "results.json").read_text())
+    text, full, samp = report(d["records"], full_horizon)
+    d.pop("summary", None)
+    d["summary_full"], d["summary_sample"] = full, samp
+    (out / "results.json").write_text(json.dumps(d, indent=1))
+    (out / "table.md").write_text(text)
+    plot(samp, out / "scaling.png")
+    print(text)
 
 
 if __name__ == "__main__":

@@ -94,8 +94,9 @@ class Planner:
                 break
         loop_kind = "hover at the end" if hover else "loop chosen by the solver"
         if out.outcome is Outcome.INFEASIBLE:
-            return result(PlanStatus.INFEASIBLE, f"no trajectory of {cfg.horizon} steps x {cfg.dt:g} s "
-                        f"satisfies it within the limits ({cfg.solver}: {out.message})", **sizes)
+            return result(PlanStatus.INFEASIBLE, f"no trajectory of {cfg.horizon} steps x {cfg.dt:g} s satisfies it "
+                          f"robustly (regions count {cfg.margin:g} m inside/outside) within the speed and "
+                          f"acceleration limits ({cfg.solver} proved the MILP infeasible)", **sizes)
         if out.outcome is Outcome.TIMEOUT:
             return result(PlanStatus.TIMEOUT, f"no plan found within the time limit of {cfg.time_limit:g} s", **sizes)
         if out.outcome is Outcome.FAILED:
