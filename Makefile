@@ -14,6 +14,7 @@ $(STAMP): setup.py setup.cfg
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet torch==2.13.0
 	$(BIN)/python -m pip install --quiet -e '.[ros,test]'
+	-$(BIN)/rerun analytics disable >/dev/null 2>&1
 	touch $@
 
 demo: setup

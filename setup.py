@@ -62,7 +62,7 @@ setup(
             "ros-rclpy", "ros-std-msgs", "ros-nav-msgs", "ros-geometry-msgs",
             "ros-visualization-msgs", "ros-rmw-fastrtps-cpp",
         ],
-        "test": ["pytest>=7", "pytest-timeout>=2", "hypothesis>=6"],
+        "test": ["pytest>=7", "pytest-timeout>=2", "hypothesis>=6", "colcon-common-extensions==0.3.0"],
         "bench": ["matplotlib>=3.7", "stlpy==0.3.0", "highspy>=1.7", "gurobipy"],
     },
     entry_points={

@@ -52,6 +52,11 @@ class Planner:
         if isinstance(formula, str):
             try:
                 formula = parse_infix(formula)
+                if atoms(formula) - set(self.world.regions):
+                    try:  # Spot's compact ``Fred_room``: split it against the world's APs
+                        formula = parse_infix(text, known_atoms=self.world.regions)
+                    except LTLSyntaxError:
+                        pass  # reported below as an unknown atomic proposition
             except LTLSyntaxError as e:
                 return result(PlanStatus.ERROR, f"malformed formula: {e.message} at position {e.position}")
         try:

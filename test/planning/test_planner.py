@@ -120,3 +120,13 @@ def test_cbc_and_unavailable_gurobi():
     assert r.status in (PlanStatus.ERROR, PlanStatus.OPTIMAL, PlanStatus.FEASIBLE)
     if r.status is PlanStatus.ERROR:
         assert "gurobi" in r.reason
+
+
+def test_spot_compact_syntax_is_split_against_the_world():
+    from nl2ltl_ros.planning import Planner, PlannerConfig
+
+    planner = Planner(PlannerConfig(world="drone", horizon=12, time_limit=20.0))
+    res = planner.plan("F(landmark_1 & Fred_room)")  # Spot's str() of F(landmark_1 & F(red_room))
+    assert "unknown" not in res.reason
+    res = planner.plan("F(Fpink_room)")
+    assert res.status.value == "error" and "pink_room" in res.reason
