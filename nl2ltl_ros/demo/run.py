@@ -66,23 +66,9 @@ def plan_from_answer(status: Optional[dict], path) -> PathPlan:
     return plan
 
 
-def _readable(ltl: str) -> str:
-    """Spot's compact ``Fred_room`` as ``F(red_room)`` for people."""
-    if not ltl:
-        return ""
-    try:
-        import spot
-
-        from ..ltl import SPOT_STYLE, from_spot, print_infix
-
-        return print_infix(from_spot(spot.formula(ltl)), SPOT_STYLE)
-    except Exception:  # noqa: BLE001 - show what came
-        return ltl
-
-
 def print_table(rows: list[dict], out=sys.stdout) -> None:
     head = ("command", "LTL", "conf.", "plan", "solve s")
-    cells = [(r["command"], _readable(r["ltl"]) or "-", "-" if r["confidence"] is None else f"{r['confidence']:.2f}",
+    cells = [(r["command"], r["ltl"] or "-", "-" if r["confidence"] is None else f"{r['confidence']:.2f}",
               r["plan"], "-" if r["solve_time"] is None else f"{r['solve_time']:.2f}") for r in rows]
     widths = [min(max(len(h), *(len(c[i]) for c in cells)), 64) for i, h in enumerate(head)]
 

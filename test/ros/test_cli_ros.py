@@ -17,7 +17,7 @@ def test_send_prints_formula_and_plan(session_factory):
     out = subprocess.run(CLI + ["send", "swing by landmark 1 before ending up in the red room", "--timeout", "30"],
                          capture_output=True, text=True, timeout=90)
     assert out.returncode == 0, out.stderr
-    assert "ltl: F(landmark_1 & Fred_room)" in out.stdout
+    assert "ltl: F(landmark_1 & F(red_room))" in out.stdout
     assert "plan        optimal" in out.stdout and "poses" in out.stdout
 
 

@@ -30,7 +30,7 @@ def test_command_to_formula_to_path_with_fakes(session_factory):
     i = s.client.send("swing by landmark 1 before ending up in the red room")
     a = s.client.wait(i, 10)
     assert m.schema_errors(a.translation, "translation") == []
-    assert a.translation["status"] == "ok" and a.translation["ltl"] == "F(landmark_1 & Fred_room)"
+    assert a.translation["status"] == "ok" and a.translation["ltl"] == "F(landmark_1 & F(red_room))"
     assert m.schema_errors(a.status, "plan_status") == [] and a.status["status"] == "optimal"
     assert a.path.header.frame_id == "map" and len(a.path.poses) == a.status["horizon"] + 1
     stamps = [p.header.stamp.sec + p.header.stamp.nanosec * 1e-9 for p in a.path.poses]
