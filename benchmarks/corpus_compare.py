@@ -103,7 +103,8 @@ def markdown(results: dict) -> str:
                 r = results["extrinsic"].get(d, {}).get(c)
                 cells.append(f"{100 * r['exact']:.1f} ({r['train_steps']} steps)" if r else "–")
             lines.append(f"| {LABELS[c]} | " + " | ".join(cells) + " |")
-    lines += ["", f"Settings: {json.dumps(results['settings'])}"]
+    lines += [""] + [f"- {n}" for n in results.get("notes", [])]
+    lines += ["", f"Settings of the last run: {json.dumps(results['settings'])}"]
     return "\n".join(lines) + "\n"
 
 
@@ -130,6 +131,7 @@ def main() -> int:
     ap.add_argument("--lr", type=float, default=1.5e-4)
     ap.add_argument("--step-scale", type=float, default=1.0, help="multiply the per-domain step budget")
     ap.add_argument("--max-minutes", type=float, default=None, help="per-model training wall-clock cap")
+    ap.add_argument("--note", action="append", default=[], help="a line for the results' notes (repeatable)")
     args = ap.parse_args()
     if not (args.datasets / "drone" / "canonical.json").is_file():
         print(f"error: datasets not found at {args.datasets}", file=sys.stderr)
@@ -139,7 +141,9 @@ def main() -> int:
     if args.out.with_suffix(".json").is_file():
         previous = json.loads(args.out.with_suffix(".json").read_text())
     results = {"intrinsic": previous.get("intrinsic", {}), "extrinsic": previous.get("extrinsic", {}),
-               "settings": {k: str(v) for k, v in vars(args).items() if k not in ("datasets", "work_dir", "out")}}
+               "notes": previous.get("notes", []) + args.note,
+               "settings": {k: str(v) for k, v in vars(args).items()
+                            if k not in ("datasets", "work_dir", "out", "note")}}
     for d in args.domains:
         results["intrinsic"][d] = intrinsic(args, d)
         save(results, args.out)
