@@ -115,3 +115,11 @@ def test_evaluate_model_reports_all_metrics(tiny_embedded, drone_corpus):
     assert 0.0 <= m["exact"] <= m["semantic"] <= 1.0 and m["exact"] <= m["top_k_accuracy"]
     assert sum(v["n"] for v in m["per_structure"].values()) == 12
     assert all(c["gold"] != c["predicted"] for c in m["confusions"])
+
+
+def test_time_budget_stops_training_with_a_usable_model(tmp_path, pick_corpus):
+    res = train(TrainConfig(domain="pick", train_file=pick_corpus, out_dir=tmp_path / "m", max_steps=50,
+                            max_minutes=1e-4, batch_size=4, encoder_layers=1, decoder_layers=1, progress=False))
+    assert res.status.value == "time_budget" and 1 <= res.steps < 50
+    tr = Translator.load(res.model_dir, TranslatorConfig(beam_size=2, top_k=2))
+    assert tr.translate("pick up the cubes").formula in tr.domain.formula_set
