@@ -52,7 +52,7 @@ ROW_NAMES = {
 }
 # Epochs per corpus size: small corpora need many passes, drone's 5900 rows few.
 EPOCHS = {("drone", "syn-aug"): 2.5, ("drone", "syn"): 8, ("cleanup", "syn-aug"): 15, ("cleanup", "syn"): 60,
-          ("pick", "syn-aug"): 60, ("pick", "syn"): 100, ("drone", "golden"): 3, ("cleanup", "golden"): 8,
+          ("pick", "syn-aug"): 60, ("pick", "syn"): 100, ("drone", "golden"): 10, ("cleanup", "golden"): 8,
           ("pick", "golden"): 20}
 
 
