@@ -22,7 +22,6 @@ from typing import Any, Optional
 import rclpy
 from nav_msgs.msg import Path
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
 from std_msgs.msg import String
 from visualization_msgs.msg import MarkerArray
@@ -31,6 +30,7 @@ from . import messages as m
 from .convert import plan_to_path, world_markers
 from .params import ConfigError, ParamSpec, declare_config, watch_config
 from .qos import latched_qos, result_reader_qos
+from .spin import spin_until_shutdown
 
 
 def read_formula(text: str):
@@ -215,16 +215,7 @@ def main(args=None) -> int:
             rclpy.logging.get_logger("planner_node").fatal(f"cannot start: {e}")
             print(f"planner_node: cannot start: {e}", file=sys.stderr)
             return 1
-        executor = MultiThreadedExecutor(num_threads=2)
-        executor.add_node(node)
-        try:
-            executor.spin()
-        except (KeyboardInterrupt, ExternalShutdownException):
-            pass
-        finally:
-            executor.shutdown()
-            node.destroy_node()
-        return 0
+        return spin_until_shutdown(node)
     finally:
         if rclpy.ok():
             rclpy.shutdown()

@@ -21,13 +21,13 @@ from typing import Any, Optional
 
 import rclpy
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
 from std_msgs.msg import String
 
 from . import messages as m
 from .params import ConfigError, ParamSpec, declare_config, watch_config
 from .qos import COMMAND_DEPTH, command_qos, latched_qos
+from .spin import spin_until_shutdown
 
 
 REMEMBER = 1000  # answers kept by id, so a client resending a command gets the same answer
@@ -223,16 +223,7 @@ def main(args=None) -> int:
                 return 0
             return _fail(f"cannot load the translation model: {e} (set the model_dir parameter, or run "
                          "`nl2ltl-ros demo` once to train the default embedded model)")
-        executor = MultiThreadedExecutor(num_threads=2)
-        executor.add_node(node)
-        try:
-            executor.spin()
-        except (KeyboardInterrupt, ExternalShutdownException):
-            pass
-        finally:
-            executor.shutdown()
-            node.destroy_node()
-        return 0
+        return spin_until_shutdown(node)
     finally:
         if rclpy.ok():
             rclpy.shutdown()
