@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import random
 import sys
@@ -86,9 +87,24 @@ def golden_folds(rows, k, seed):
     return folds
 
 
+def _strict(x):
+    """NaN (a metric that a regime does not produce, e.g. golden top-k) as JSON null."""
+    if isinstance(x, float) and math.isnan(x):
+        return None
+    if isinstance(x, dict):
+        return {k: _strict(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [_strict(v) for v in x]
+    return x
+
+
+def _pct(x) -> str:
+    return "–" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{100 * x:.1f}%"
+
+
 def save(results, path):
     path.parent.mkdir(parents=True, exist_ok=True)
-    (path.with_suffix(".json")).write_text(json.dumps(results, indent=2) + "\n")
+    (path.with_suffix(".json")).write_text(json.dumps(_strict(results), indent=2, allow_nan=False) + "\n")
     lines = ["| row | train | drone | cleanup | pick | paper drone | paper cleanup | paper pick |", "|---|---|---|---|---|---|---|---|"]
     for key, name in ROW_NAMES.items():
         got = [results["rows"].get(key, {}).get(d) for d in DOMAINS]
@@ -101,7 +117,7 @@ def save(results, path):
     lines += ["", "Exact match % on golden-dev (paper: full golden set, BART-large on GPU). Training time per model:", ""]
     for key, per in results["rows"].items():
         for d, g in per.items():
-            lines.append(f"- {key} / {d}: semantic {100 * g['semantic']:.1f}%, top-5 {100 * g['top_k_accuracy']:.1f}%, "
+            lines.append(f"- {key} / {d}: semantic {_pct(g['semantic'])}, top-5 {_pct(g['top_k_accuracy'])}, "
                          f"train {g.get('train_seconds', 0):.0f} s, {g.get('train_steps', '?')} steps, "
                          f"eval {g['ms_per_command']} ms/cmd (batched)")
     path.with_suffix(".md").write_text("\n".join(lines) + "\n")
