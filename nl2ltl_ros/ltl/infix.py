@@ -22,6 +22,7 @@ from .errors import LTLSyntaxError
 from .grammar import FALSE_SPELLINGS, OP_SPECS, TRUE_SPELLINGS, Op, infix_symbol_table
 
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+_NUMBER = re.compile(r"[0-9]+")
 _SYMBOLS = infix_symbol_table()
 _PUNCT = sorted([s for s in _SYMBOLS if not s.isalpha()] + ["(", ")"], key=len, reverse=True)
 _GLUABLE = {s: op for s, op in _SYMBOLS.items() if s.isalpha() and OP_SPECS[op].arity == 1}
@@ -77,7 +78,7 @@ def _tokenize(text: str) -> list[tuple[str, str, int]]:
             out.append(("quoted", text[i + 1 : j], i))
             i = j + 1
             continue
-        m = _IDENT.match(text, i) if not c.isdigit() else re.compile(r"[0-9]+").match(text, i)
+        m = (_NUMBER if c.isdigit() else _IDENT).match(text, i)
         if m:
             out.append(("ident", m.group(), i))
             i = m.end()
