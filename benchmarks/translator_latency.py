@@ -50,33 +50,36 @@ def main() -> int:
     rows = read_jsonl(args.datasets / probe.domain.name / "golden-dev.jsonl")
     texts = [r["natural"] for r in rows][: args.n]
     out = {"model": str(args.model), "n": len(texts), "load_average_start": os.getloadavg(), "settings": []}
-    bar = tqdm(total=len(args.beams) * len(args.decodings), desc="latency", unit="setting")
-    for beam in args.beams:
-        for dec in args.decodings:
-            tr = Translator.load(args.model, TranslatorConfig(decoding=dec, beam_size=beam, top_k=min(5, beam)))
-            tr.translate_batch(texts[:5])  # warm-up (and constraint caches, as in a long-running node)
-            ms, cpu = [], []
-            for t in texts:
-                t0, c0 = time.perf_counter(), time.process_time()
-                tr.translate(t)
-                ms.append(1000 * (time.perf_counter() - t0))
-                cpu.append(1000 * (time.process_time() - c0))
-            # CPU time of the (single-threaded) process: what the wall time would be on an idle core
-            out["settings"].append({"beam": beam, "decoding": dec, "p50_ms": round(statistics.median(ms), 2),
-                                    "p50_cpu_ms": round(statistics.median(cpu), 2),
-                                    "p90_ms": round(pct(ms, 0.9), 2), "mean_ms": round(statistics.mean(ms), 2)})
-            bar.update(1)
+    # beam 1 runs twice: the lean forward pass (the default) and plain ``generate``
+    settings = [(b, d, lean) for b in args.beams for d in args.decodings for lean in ((True, False) if b == 1 else (True,))]
+    bar = tqdm(total=len(settings), desc="latency", unit="setting")
+    for beam, dec, lean in settings:
+        tr = Translator.load(args.model, TranslatorConfig(decoding=dec, beam_size=beam, top_k=min(5, beam),
+                                                          lean_decoding=lean))
+        path = tr.decoding_path
+        tr.translate_batch(texts[:5])  # warm-up (and constraint caches, as in a long-running node)
+        ms, cpu = [], []
+        for t in texts:
+            t0, c0 = time.perf_counter(), time.process_time()
+            tr.translate(t)
+            ms.append(1000 * (time.perf_counter() - t0))
+            cpu.append(1000 * (time.process_time() - c0))
+        # CPU time of the (single-threaded) process: what the wall time would be on an idle core
+        out["settings"].append({"beam": beam, "decoding": dec, "path": path, "p50_ms": round(statistics.median(ms), 2),
+                                "p50_cpu_ms": round(statistics.median(cpu), 2),
+                                "p90_ms": round(pct(ms, 0.9), 2), "mean_ms": round(statistics.mean(ms), 2)})
+        bar.update(1)
     bar.close()
     out["load_average_end"] = os.getloadavg()
-    p50 = {(s["beam"], s["decoding"]): s["p50_ms"] for s in out["settings"]}
-    lines = ["| beam | decoding | p50 wall ms | p90 wall ms | p50 CPU ms (1 thread) | overhead vs none (p50 CPU) |",
-             "|---|---|---|---|---|---|"]
-    cpu50 = {(s["beam"], s["decoding"]): s["p50_cpu_ms"] for s in out["settings"]}
+    lines = ["| beam | decoding | path | p50 wall ms | p90 wall ms | p50 CPU ms (1 thread) | overhead vs none (p50 CPU) |",
+             "|---|---|---|---|---|---|---|"]
+    cpu50 = {(s["beam"], s["decoding"], s["path"]): s["p50_cpu_ms"] for s in out["settings"]}
     for s in out["settings"]:
-        base = cpu50.get((s["beam"], "none"))
+        base = cpu50.get((s["beam"], "none", s["path"]))
         over = f"{100 * (s['p50_cpu_ms'] / base - 1):+.1f}%" if base and s["decoding"] != "none" else ""
         s["overhead_vs_none"] = over
-        lines.append(f"| {s['beam']} | {s['decoding']} | {s['p50_ms']} | {s['p90_ms']} | {s['p50_cpu_ms']} | {over} |")
+        lines.append(f"| {s['beam']} | {s['decoding']} | {s['path']} | {s['p50_ms']} | {s['p90_ms']} "
+                     f"| {s['p50_cpu_ms']} | {over} |")
     lines.append(f"\nModel {args.model.name}, {len(texts)} golden-dev commands one at a time, {args.threads} torch "
                  f"thread(s); load average {out['load_average_start'][0]:.1f} → {out['load_average_end'][0]:.1f} "
                  "(other jobs share the 2 cores).")

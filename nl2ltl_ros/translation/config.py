@@ -100,6 +100,9 @@ class TranslatorConfig:
     # confidence (probability mass) is computed from.
     length_penalty: float = 0.0
     num_threads: Optional[int] = None  # torch intra-op threads; None leaves torch's default
+    # Beam 1 on the embedded architecture runs a lean forward pass instead of
+    # ``generate`` (same tokens and scores, ~2x faster); False forces ``generate``.
+    lean_decoding: bool = True
 
     def validate(self) -> "TranslatorConfig":
         DecodingMode(self.decoding)

@@ -4,6 +4,11 @@ Returns, per input, the beams as (token ids, log-probability).  Beams are
 ranked by plain log-probability (``length_penalty`` 0 by default) because
 the confidence is a probability mass over them.  With beam 1 ``generate``
 reports no sequence score, so it is summed from the raw step logits.
+
+:func:`greedy_lean` is the beam-1 search for the embedded architecture, over
+:class:`~.lean_bert.LeanBert2Bert`: the same constraint interface, the same
+tokens and the same scores as ``generate`` (unconstrained log-probabilities of
+the chosen tokens), without ``generate``'s per-step overhead.
 """
 
 from __future__ import annotations
@@ -52,3 +57,28 @@ def generate_beams(model, tokenizer, codec: LabelCodec, texts: list[str], *, con
         rows = range(i * beam_size, (i + 1) * beam_size)
         results.append([(seqs[r].tolist(), float(scores[r])) for r in rows])
     return results
+
+
+def greedy_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Optional[TokenConstraint],
+                max_new_tokens: int, max_source_tokens: int) -> list[tuple[list[int], float]]:
+    """One command, beam 1: [(token ids up to and including EOS, log-probability)]."""
+    import torch
+
+    ids = tokenizer(text, truncation=True, max_length=max_source_tokens, return_tensors="pt")["input_ids"][0]
+    state = lean.start(ids)
+    cstate = constraint.start() if constraint is not None else None
+    token, out, score = codec.start_id, [], 0.0
+    for _ in range(max_new_tokens):
+        logp = lean.step(state, token)
+        if cstate is None:
+            token = int(torch.argmax(logp))
+        else:
+            allowed = sorted(constraint.allowed_next(cstate))
+            token = allowed[int(torch.argmax(logp[allowed]))]
+        score += float(logp[token])
+        out.append(token)
+        if token == codec.eos_id:
+            break
+        if cstate is not None:
+            cstate = constraint.append(cstate, token)
+    return [(out, score)]

@@ -21,7 +21,7 @@ from ..ltl.spot_bridge import to_spot_string
 from .base_models import check_model_dir, quiet_transformers
 from .config import DecodingMode, TranslatorConfig
 from .constraints import make_constraint
-from .decoding import generate_beams
+from .decoding import generate_beams, greedy_lean
 from .results import ModelLoadError
 from .label_codec import codec_from_dict
 from .manifest import Manifest
@@ -43,6 +43,12 @@ class Translator:
         grammar = DecodingMode(self.config.decoding) is not DecodingMode.TRIE
         # grammar/none outputs may be longer than any enumerated formula
         self.max_new_tokens = manifest.max_label_tokens * (2 if grammar else 1) + 1
+        self._lean = None
+        if self.config.beam_size == 1 and self.config.lean_decoding:
+            from .lean_bert import LeanBert2Bert
+
+            if LeanBert2Bert.supports(model):
+                self._lean = LeanBert2Bert(model)
         self._lock = threading.Lock()
 
     @classmethod
@@ -67,6 +73,11 @@ class Translator:
             return cls(model, tokenizer, manifest, config, str(p))
         except (KeyError, ValueError) as e:
             raise ModelLoadError(f"{p}: manifest does not match the domain: {e}") from e
+
+    @property
+    def decoding_path(self) -> str:
+        """"lean" (beam 1 on the embedded architecture) or "generate"."""
+        return "lean" if self._lean is not None else "generate"
 
     # --- input checks -----------------------------------------------------
     def _clean(self, text: TextLike) -> tuple[str, str]:
@@ -101,13 +112,9 @@ class Translator:
             chunk = todo[lo : lo + batch_size]
             t0 = time.perf_counter()
             try:
+                inputs = [normalize_command(cleaned[i][0], self.manifest.input_normalization) for i in chunk]
                 with self._lock:
-                    beams = generate_beams(
-                        self.model, self.tokenizer, self.codec,
-                        [normalize_command(cleaned[i][0], self.manifest.input_normalization) for i in chunk],
-                        constraint=self.constraint, beam_size=self.config.beam_size,
-                        max_new_tokens=self.max_new_tokens, max_source_tokens=self.config.max_source_tokens,
-                        length_penalty=self.config.length_penalty)
+                    beams = self._decode(inputs)
             except Exception as e:  # noqa: BLE001 - translate never raises
                 for i in chunk:
                     results[i] = TranslationResult(TranslationStatus.ERROR, cleaned[i][0], self.name,
@@ -117,6 +124,16 @@ class Translator:
             for i, b in zip(chunk, beams):
                 results[i] = self._result(cleaned[i][0], b, ms)
         return results  # type: ignore[return-value]
+
+    def _decode(self, inputs: list[str]) -> list:
+        if self._lean is not None:
+            return [greedy_lean(self._lean, self.tokenizer, self.codec, t, constraint=self.constraint,
+                                max_new_tokens=self.max_new_tokens, max_source_tokens=self.config.max_source_tokens)
+                    for t in inputs]
+        return generate_beams(self.model, self.tokenizer, self.codec, inputs, constraint=self.constraint,
+                              beam_size=self.config.beam_size, max_new_tokens=self.max_new_tokens,
+                              max_source_tokens=self.config.max_source_tokens,
+                              length_penalty=self.config.length_penalty)
 
     def _candidates(self, beams) -> list[Candidate]:
         merged: dict = {}

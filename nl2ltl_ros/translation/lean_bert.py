@@ -1,0 +1,152 @@
+"""A lean forward pass of the embedded BERT2BERT model, for one command at a time.
+
+Why: at beam 1 the embedded model's arithmetic is tiny (a 2-layer decoder over
+a 384-wide state and a few dozen output words), yet each ``generate`` step
+through Hugging Face modules costs about 2 ms of Python dispatch on this CPU,
+against ~0.1 ms of maths.  :class:`LeanBert2Bert` reads the *same* parameters
+(no copy of the model is trained or saved) and runs the post-LN BERT layers
+with plain tensor ops, fused Q/K/V projections and a key/value cache.  The
+ROS node translates one command per request, so it handles one unpadded
+sequence; batches keep ``generate``.
+
+Formulation (per layer, post-LN, as in BERT)::
+
+    a = LN(x + W_o · Attn(W_q x, W_k x, W_v x))          self-attention
+    c = LN(a + W_o' · Attn(W_q' a, W_k' h, W_v' h))      cross-attention (decoder)
+    y = LN(c + W_2 · gelu(W_1 c))                         feed-forward
+
+with ``x`` of shape (n, H), the encoder states ``h`` of shape (S, H), and Attn
+the scaled dot-product over ``heads`` heads.  The decoder's self-attention
+keys/values grow by one row per step (causality comes free: only the past is
+cached).  ``test_lean_bert`` checks tokens and scores against ``generate``.
+"""
+
+from __future__ import annotations
+
+from typing import Optional
+
+import torch
+import torch.nn.functional as F
+
+
+def _lin(*modules) -> tuple[torch.Tensor, torch.Tensor]:
+    """One (weight, bias) for several Linear layers applied to the same input."""
+    return (torch.cat([m.weight for m in modules]).detach(), torch.cat([m.bias for m in modules]).detach())
+
+
+def _ln(m) -> tuple:
+    return (m.weight.detach(), m.bias.detach(), m.eps)
+
+
+class _Layer:
+    def __init__(self, layer, heads: int, cross: bool):
+        att = layer.attention
+        self.qkv = _lin(att.self.query, att.self.key, att.self.value)
+        self.o = _lin(att.output.dense)
+        self.ln1 = _ln(att.output.LayerNorm)
+        if cross:
+            ca = layer.crossattention
+            self.cq = _lin(ca.self.query)
+            self.ckv = _lin(ca.self.key, ca.self.value)
+            self.co = _lin(ca.output.dense)
+            self.ln2 = _ln(ca.output.LayerNorm)
+        self.ff1 = _lin(layer.intermediate.dense)
+        self.ff2 = _lin(layer.output.dense)
+        self.ln3 = _ln(layer.output.LayerNorm)
+        self.heads = heads
+
+
+def _norm(x, ln):
+    return F.layer_norm(x, x.shape[-1:], ln[0], ln[1], ln[2])
+
+
+def _attend(q, k, v, heads: int) -> torch.Tensor:
+    """q (n, H), k/v (m, H) → (n, H)."""
+    n, hid = q.shape
+    d = hid // heads
+    q = q.view(n, heads, d).transpose(0, 1)
+    k = k.view(-1, heads, d).transpose(0, 1)
+    v = v.view(-1, heads, d).transpose(0, 1)
+    return F.scaled_dot_product_attention(q, k, v).transpose(0, 1).reshape(n, hid)
+
+
+def _feed_forward(x, L: _Layer):
+    return _norm(x + F.linear(F.gelu(F.linear(x, *L.ff1)), *L.ff2), L.ln3)
+
+
+def _embed(emb, ids: torch.Tensor, start: int) -> torch.Tensor:
+    pos = torch.arange(start, start + ids.shape[0])
+    x = emb.word_embeddings.weight[ids] + emb.position_embeddings.weight[pos] + emb.token_type_embeddings.weight[0]
+    return _norm(x, _ln(emb.LayerNorm))
+
+
+class LeanBert2Bert:
+    """Encoder once, then ``step(token)`` → next-token logits (vocab,)."""
+
+    def __init__(self, model):
+        enc, dec = model.encoder, model.decoder
+        self._enc_emb, self._dec_emb = enc.embeddings, dec.bert.embeddings
+        self._enc = [_Layer(l, enc.config.num_attention_heads, False) for l in enc.encoder.layer]
+        self._dec = [_Layer(l, dec.config.num_attention_heads, True) for l in dec.bert.encoder.layer]
+        head = dec.cls.predictions
+        self._t = _lin(head.transform.dense)
+        self._tln = _ln(head.transform.LayerNorm)
+        self._out = (head.decoder.weight.detach(), head.decoder.bias.detach())
+
+    @staticmethod
+    def supports(model) -> bool:
+        """True for the embedded architecture (BERT encoder + BERT LM-head decoder)."""
+        try:
+            from transformers import BertLMHeadModel, BertModel, EncoderDecoderModel
+        except ImportError:  # pragma: no cover - transformers is a dependency
+            return False
+        if not (isinstance(model, EncoderDecoderModel) and isinstance(model.encoder, BertModel)
+                and isinstance(model.decoder, BertLMHeadModel)):
+            return False
+        for cfg in (model.config.encoder, model.config.decoder):
+            if (getattr(cfg, "position_embedding_type", "absolute") != "absolute" or cfg.hidden_act != "gelu"
+                    or getattr(cfg, "chunk_size_feed_forward", 0)):
+                return False
+        return bool(model.config.decoder.add_cross_attention) and not model.training
+
+    @torch.inference_mode()
+    def start(self, input_ids: torch.Tensor) -> "LeanDecodingState":
+        """Encode one unpadded command, input_ids of shape (n,)."""
+        x = _embed(self._enc_emb, input_ids, 0)
+        for L in self._enc:
+            q, k, v = F.linear(x, *L.qkv).chunk(3, dim=-1)
+            x = _norm(x + F.linear(_attend(q, k, v, L.heads), *L.o), L.ln1)
+            x = _feed_forward(x, L)
+        cross = [F.linear(x, *L.ckv).chunk(2, dim=-1) for L in self._dec]
+        return LeanDecodingState(cross)
+
+    @torch.inference_mode()
+    def step(self, state: "LeanDecodingState", token: int) -> torch.Tensor:
+        """Feed ``token`` at the next position; log-probabilities of the token after it."""
+        x = _embed(self._dec_emb, torch.tensor([token]), state.length)
+        for i, L in enumerate(self._dec):
+            q, k, v = F.linear(x, *L.qkv).chunk(3, dim=-1)
+            k, v = state.append(i, k, v)
+            x = _norm(x + F.linear(_attend(q, k, v, L.heads), *L.o), L.ln1)
+            ck, cv = state.cross[i]
+            x = _norm(x + F.linear(_attend(F.linear(x, *L.cq), ck, cv, L.heads), *L.co), L.ln2)
+            x = _feed_forward(x, L)
+        state.length += 1
+        h = _norm(F.gelu(F.linear(x, *self._t)), self._tln)
+        return F.linear(h, *self._out)[0].float().log_softmax(-1)
+
+
+class LeanDecodingState:
+    """Cross-attention keys/values of one command and the growing self-attention cache."""
+
+    def __init__(self, cross: list):
+        self.cross = cross
+        self.keys: list[Optional[torch.Tensor]] = [None] * len(cross)
+        self.values: list[Optional[torch.Tensor]] = [None] * len(cross)
+        self.length = 0
+
+    def append(self, i: int, k: torch.Tensor, v: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        if self.keys[i] is not None:
+            k, v = torch.cat([self.keys[i], k]), torch.cat([self.values[i], v])
+        self.keys[i], self.values[i] = k, v
+        return k, v

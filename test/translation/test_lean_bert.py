@@ -1,0 +1,80 @@
+"""The lean beam-1 path must be ``generate`` without the overhead: same tokens, same scores."""
+
+from __future__ import annotations
+
+import pytest
+
+from nl2ltl_ros.domain import load_domain
+from nl2ltl_ros.translation import TranslationStatus, Translator, TranslatorConfig
+from nl2ltl_ros.translation.constraints import make_constraint
+from nl2ltl_ros.translation.decoding import generate_beams, greedy_lean
+from nl2ltl_ros.translation.label_codec import WordCodec, label_vocabulary
+from nl2ltl_ros.translation.lean_bert import LeanBert2Bert
+
+COMMANDS = ["go to the blue room then the green room", "visit landmark one but avoid the red room",
+            "stay on the first floor", "always avoid the third floor until you reach the yellow room",
+            "x", "fly fly fly " * 20]
+
+
+@pytest.fixture(scope="module")
+def random_bert2bert():
+    """A random 2+2-layer BERT2BERT over drone's label words, weights large enough
+    that its greedy choices are decided by margins far above float noise."""
+    import torch
+    from transformers import AutoTokenizer, BertConfig, BertLMHeadModel, BertModel, EncoderDecoderModel
+
+    from nl2ltl_ros.translation.base_models import _set_special_ids, embedded_model_dir
+
+    torch.manual_seed(0)
+    tok = AutoTokenizer.from_pretrained(embedded_model_dir())
+    domain = load_domain("drone")
+    codec = WordCodec(label_vocabulary(domain, "raw"))
+    small = dict(hidden_size=32, num_hidden_layers=2, num_attention_heads=4, intermediate_size=64,
+                 max_position_embeddings=128, initializer_range=0.5)
+    enc = BertModel(BertConfig(vocab_size=tok.vocab_size, **small), add_pooling_layer=False)
+    dec = BertLMHeadModel(BertConfig(vocab_size=len(codec.vocab), is_decoder=True, add_cross_attention=True,
+                                     pad_token_id=codec.pad_id, **small))
+    model = EncoderDecoderModel(encoder=enc, decoder=dec).eval()
+    _set_special_ids(model, codec.start_id, codec.eos_id, codec.pad_id)
+    return model, tok, codec, domain
+
+
+@pytest.mark.parametrize("decoding", ["none", "trie", "grammar"])
+def test_lean_greedy_matches_generate(random_bert2bert, decoding):
+    model, tok, codec, domain = random_bert2bert
+    assert LeanBert2Bert.supports(model)
+    lean = LeanBert2Bert(model)
+    constraint = make_constraint(decoding, domain, "raw", codec)
+    for text in COMMANDS:
+        want = generate_beams(model, tok, codec, [text], constraint=constraint, beam_size=1,
+                              max_new_tokens=12, max_source_tokens=32)[0][0]
+        got = greedy_lean(lean, tok, codec, text, constraint=constraint, max_new_tokens=12, max_source_tokens=32)[0]
+        n = len(got[0])
+        assert got[0] == want[0][:n], text
+        assert all(t == codec.pad_id for t in want[0][n:])  # generate pads after EOS
+        assert got[1] == pytest.approx(want[1], abs=1e-4)
+
+
+def test_lean_greedy_obeys_the_trie(random_bert2bert):
+    model, tok, codec, domain = random_bert2bert
+    lean = LeanBert2Bert(model)
+    constraint = make_constraint("trie", domain, "raw", codec)
+    labels = {domain.print(f, "raw") for f in domain.formulas}
+    for text in COMMANDS:
+        ids, _ = greedy_lean(lean, tok, codec, text, constraint=constraint, max_new_tokens=40, max_source_tokens=32)[0]
+        assert ids[-1] == codec.eos_id and codec.decode(ids) in labels
+
+
+def test_other_architectures_are_not_taken_over(tiny_bart):
+    tr = Translator.load(tiny_bart, TranslatorConfig(beam_size=1, top_k=1))
+    assert tr.decoding_path == "generate" and tr.translate("pick up the ball").status is not TranslationStatus.ERROR
+
+
+def test_translator_results_do_not_depend_on_the_path(tiny_embedded):
+    out, _ = tiny_embedded
+    lean = Translator.load(out, TranslatorConfig(beam_size=1, top_k=1, confidence_threshold=0.0))
+    slow = Translator.load(out, TranslatorConfig(beam_size=1, top_k=1, confidence_threshold=0.0, lean_decoding=False))
+    assert (lean.decoding_path, slow.decoding_path) == ("lean", "generate")
+    for a, b in zip(lean.translate_batch(COMMANDS), slow.translate_batch(COMMANDS)):
+        assert (a.status, a.raw) == (b.status, b.raw)
+        assert a.confidence == pytest.approx(b.confidence, rel=1e-4)
