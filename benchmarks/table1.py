@@ -10,6 +10,11 @@ benchmarks/results/translator/table1.{json,md}; trained models are cached under
 
     python benchmarks/table1.py                       # synthetic + ablations, all domains
     python benchmarks/table1.py --stages golden --folds 3 --domains pick cleanup
+    python benchmarks/table1.py --stages ours         # our own synthetic corpus (rules paraphraser)
+
+``ours`` trains on the corpus that ``nl2ltl-ros synthesize`` (rules paraphraser,
+10 paraphrases per sentence, seed 0) writes; it is cached under --models-dir.
+No golden data is used to train any synthetic row.
 
 Note: the paper evaluates on the full golden sets; golden-dev is a fixed ~20%
 sample of them, so numbers are comparable but not identical in sample.
@@ -42,8 +47,15 @@ PAPER = {
     "syn-aug-raw-none": (68.23, 76.26, 81.05), "syn-aug-canonical-none": (67.45, 72.06, 69.49),
     "syn-raw-trie": (29.43, 52.51, 80.38), "syn-canonical-trie": (39.21, 53.16, 67.88),
 }
+# Our corpus against the paper's synthetic-only figures (its GPT-3 corpus): the same question, one
+# synthetic pipeline against the other.
+PAPER.update({"ours-raw-trie": PAPER["syn-aug-raw-trie"], "ours-canonical-trie": PAPER["syn-aug-canonical-trie"],
+              "ours-raw-none": PAPER["syn-aug-raw-none"], "ours-canonical-none": PAPER["syn-aug-canonical-none"]})
 ROW_NAMES = {
     "golden-raw": "FT-Raw, golden k-fold", "golden-canonical": "FT-Canonical, golden k-fold",
+    "ours-raw-trie": "FT-Raw, our synthetic corpus", "ours-canonical-trie": "FT-Canonical, our synthetic corpus",
+    "ours-raw-none": "FT-Raw, our corpus, NoConstrainedDecoding",
+    "ours-canonical-none": "FT-Canonical, our corpus, NoConstrainedDecoding",
     "syn-aug-raw-trie": "FT-Raw, synthetic", "syn-aug-raw-trie-nonorm": "FT-Raw, synthetic, no number-word normalisation",
     "syn-aug-canonical-trie": "FT-Canonical, synthetic",
     "syn-aug-raw-grammar": "FT-Raw, synthetic, grammar decoding",
@@ -54,7 +66,22 @@ ROW_NAMES = {
 # Epochs per corpus size: small corpora need many passes, drone's 5900 rows few.
 EPOCHS = {("drone", "syn-aug"): 2.5, ("drone", "syn"): 8, ("cleanup", "syn-aug"): 15, ("cleanup", "syn"): 60,
           ("pick", "syn-aug"): 60, ("pick", "syn"): 100, ("drone", "golden"): 10, ("cleanup", "golden"): 8,
-          ("pick", "golden"): 20}
+          ("pick", "golden"): 20, ("drone", "ours"): 4, ("cleanup", "ours"): 25, ("pick", "ours"): 60}
+
+
+def our_corpus(args, domain: str) -> Path:
+    """The rules-paraphraser corpus of ``domain`` (synthesised once, then cached)."""
+    from nl2ltl_ros.domain import load_domain
+    from nl2ltl_ros.synthesis import SynthesisConfig, synthesize, write_jsonl
+
+    out = Path(args.models_dir) / "corpora" / f"{domain}-rules-seed{args.seed}-n10.jsonl"
+    if not out.is_file():
+        rows, report = synthesize(load_domain(domain), SynthesisConfig(paraphraser="rules", per_sentence=10,
+                                                                       seed=args.seed), progress=True)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        write_jsonl(rows, out)
+        print(report.summary())
+    return out
 
 
 def trained(args, domain, corpus, labels, train_file, tag=None, epochs=None):
@@ -113,8 +140,10 @@ def save(results, path):
         paper = PAPER.get(key, ("–",) * 3)
         cells = [f"{100 * g['exact']:.1f}" if g else "–" for g in got]
         train_on = "golden-dev k-fold" if key.startswith("golden") else key.split("-raw")[0].split("-canonical")[0]
+        train_on = "ours (rules)" if train_on == "ours" else train_on
         lines.append(f"| {name} | {train_on} | " + " | ".join(cells) + " | " + " | ".join(str(p) for p in paper) + " |")
-    lines += ["", "Exact match % on golden-dev (paper: full golden set, BART-large on GPU). Training time per model:", ""]
+    lines += ["", "Exact match % on golden-dev (paper: full golden set, BART-large on GPU). The paper columns of the "
+              "'our corpus' rows repeat its synthetic-only figures (GPT-3 corpus). Training time per model:", ""]
     for key, per in results["rows"].items():
         for d, g in per.items():
             lines.append(f"- {key} / {d}: semantic {_pct(g['semantic'])}, top-5 {_pct(g['top_k_accuracy'])}, "
@@ -159,7 +188,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--datasets", type=Path, default=REPO.parent / "shared" / "datasets")
     ap.add_argument("--domains", nargs="+", default=list(DOMAINS), choices=DOMAINS)
-    ap.add_argument("--stages", nargs="+", default=["synthetic", "ablations"], choices=["synthetic", "ablations", "golden"])
+    ap.add_argument("--stages", nargs="+", default=["synthetic", "ablations"], choices=["synthetic", "ablations", "golden", "ours"])
     ap.add_argument("--labels", nargs="+", default=["raw", "canonical"])
     ap.add_argument("--models-dir", type=Path, default=Path.home() / ".cache" / "nl2ltl_ros" / "table1")
     ap.add_argument("--out", type=Path, default=REPO / "benchmarks" / "results" / "translator" / "table1")
@@ -197,6 +226,10 @@ def main() -> int:
             if "ablations" in args.stages:
                 model, tinfo = trained(args, domain, "syn", labels, data / "syn.jsonl")
                 record(f"syn-{labels}-trie", domain, evaluate_model(model, dev, decoding="trie"), tinfo)
+            if "ours" in args.stages:
+                model, tinfo = trained(args, domain, "ours", labels, our_corpus(args, domain))
+                for mode in ("trie", "none"):
+                    record(f"ours-{labels}-{mode}", domain, evaluate_model(model, dev, decoding=mode), tinfo)
             if "golden" in args.stages:
                 rows = [json.loads(x) for x in dev.read_text().splitlines() if x.strip()]
                 folds = golden_folds(rows, args.folds, args.seed)

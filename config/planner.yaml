@@ -23,3 +23,5 @@ planner_node:
     dense_samples: 10
     segment_constraints: true
     continuous_semantics: true
+    coarse_factor: 4          # coarse-to-fine: schedule from a T/4-step plan (0: off)
+    coarse_time_share: 0.3

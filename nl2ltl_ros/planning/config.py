@@ -40,6 +40,11 @@ class PlannerConfig:
     ``continuous_semantics`` (X-free formulas): evaluate the formula on the
     knots *and* the open steps between them, so a plan cannot satisfy it only
     at the sampling instants (see :mod:`.encoding`).
+    ``coarse_factor`` r > 1: plan first over the same duration with T/r steps
+    of r·dt, then solve the full MILP with its binaries restricted to windows
+    around that plan's schedule, falling back to the unrestricted MILP when
+    that fails (see :mod:`.refine`); ``coarse_time_share`` of ``time_limit``
+    bounds the coarse plan.  0 or 1: off.
     ``loop``: ``free`` lets the solver pick the loop-back step (λ, T binaries);
     ``hover`` fixes it to T-1 (the plan ends hovering); ``auto`` tries
     ``hover`` first and falls back to ``free`` when that is infeasible.
@@ -65,6 +70,8 @@ class PlannerConfig:
     dense_samples: int = 10
     segment_constraints: bool = True
     continuous_semantics: bool = True
+    coarse_factor: int = 4
+    coarse_time_share: float = 0.3
 
     def __post_init__(self) -> None:
         self.start = [float(v) for v in (self.start or [])]
@@ -88,6 +95,10 @@ class PlannerConfig:
             out.append(f"start must hold 3 (position) or 12 (state) numbers, got {len(self.start)}")
         if self.loop not in LOOPS:
             out.append(f"loop must be one of {', '.join(LOOPS)}, got {self.loop!r}")
+        if int(self.coarse_factor) != self.coarse_factor or self.coarse_factor < 0:
+            out.append(f"coarse_factor must be an integer >= 0, got {self.coarse_factor!r}")
+        if not 0 < self.coarse_time_share < 1:
+            out.append(f"coarse_time_share must be in (0, 1), got {self.coarse_time_share!r}")
         if self.dense_samples < 1:
             out.append("dense_samples must be >= 1")
         return out

@@ -71,6 +71,9 @@ class Model:
     objective: ca.MX
     num_binaries: int
     discrete: list  # the binary MX variables, for fixing them in the polish LP
+    knot_atoms: dict = None  # atom name → its knot membership z (T,) (binary for positive atoms)
+    hover: bool = True
+    knot_faces: dict = None  # atom name → (face rows, face binaries (rows, T)) of its outside side
 
 
 class _Builder(RegionConstraints):
@@ -80,6 +83,8 @@ class _Builder(RegionConstraints):
         self.opti = ca.Opti("conic")
         self.nbin = 0
         self.memo: dict = {}
+        self.knot_atoms: dict = {}
+        self.knot_faces: dict = {}
         self.discrete: list = []
         self.lo, self.hi = world.lower, world.upper
         self.eps = float(cfg.margin)
@@ -227,7 +232,9 @@ class _Builder(RegionConstraints):
             return self.memo[f]
         N = self.N
         if isinstance(f, Atom):
-            y = self.expand(self.atom(self.w.regions[f.name], self.pol[f.name]), self.pol[f.name])
+            z = self.atom(self.w.regions[f.name], self.pol[f.name])
+            self.knot_atoms[f.name] = z
+            y = self.expand(z, self.pol[f.name])
         elif isinstance(f, Constant):
             y = ca.DM.ones(N) * float(f.value)
         elif isinstance(f, Unary):
@@ -282,4 +289,4 @@ def build(formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarray, ho
             b.opti.subject_to(b.X[0, 0] >= b.hi[0] + 1.0)  # constant false: an infeasible model
     else:
         b.opti.subject_to(root[0] == 1)
-    return Model(b.opti, b.X, b.U, b.lam, b.objective, b.nbin, b.discrete)
+    return Model(b.opti, b.X, b.U, b.lam, b.objective, b.nbin, b.discrete, b.knot_atoms, hover, b.knot_faces)

@@ -44,6 +44,7 @@ class RegionConstraints:
             return ca.DM.zeros(T)
         if neg and not pos and len(rows) == 0:
             return ca.DM.ones(T)
+        fb = None
         if neg and not pos:
             fb = self.binary(len(rows), T)
             z = 1 - ca.sum1(fb).T
@@ -55,6 +56,8 @@ class RegionConstraints:
                 o.subject_to(ca.sum1(fb).T >= 1 - z)
             elif neg:
                 o.subject_to(z == 1)  # never ε-outside within the map
+        if fb is not None:
+            self.knot_faces[r.name] = (rows, fb)
         zn = self.shift(z, self.sel(z))
         seg = self.c.segment_constraints
         if pos:

@@ -22,6 +22,7 @@ from ..ltl.infix import parse_infix, print_infix
 from .config import PlannerConfig
 from .dynamics import POS, VEL, start_state
 from .precheck import unsatisfiable_reason
+from .refine import coarse_config, restrict_to_schedule
 from .results import PlanResult, PlanStatus
 from .verify import verify_plan
 from .world import World, load_world
@@ -77,33 +78,42 @@ class Planner:
         reason = unsatisfiable_reason(formula, self.world, x0[POS], cfg.margin)
         if reason:
             return result(PlanStatus.INFEASIBLE, reason)
-        from .encoding import build  # casadi only from here on
-        from .solve import Outcome, solve
+        from .solve import Outcome
 
-        loops = {"auto": (True, False), "hover": (True,), "free": (False,)}[cfg.loop]
         sizes: dict = {}
-        for hover in loops:
-            try:
-                model = build(formula, self.world, cfg, x0, hover=hover)
-            except Exception as e:  # noqa: BLE001
-                return result(PlanStatus.ERROR, f"could not build the MILP: {e}")
-            sizes = dict(build_time=sizes.get("build_time", 0.0) + model_time(t_call, sizes),
-                         num_binaries=model.num_binaries, num_variables=int(model.opti.nx),
-                         num_constraints=int(model.opti.ng), solve_time=sizes.get("solve_time", 0.0))
-            left = cfg.time_limit - (time.perf_counter() - t_call)
-            if left <= 0:
-                return result(PlanStatus.TIMEOUT, f"time limit {cfg.time_limit:g} s spent building the model", **sizes)
-            out = solve(model, cfg, left)
-            sizes["solve_time"] += out.solve_time
-            if out.outcome is not Outcome.INFEASIBLE:
-                break
+        out, hover, refined, note = None, True, False, ""
+        ccfg = coarse_config(cfg, formula)
+        if ccfg is not None:  # coarse-to-fine (see .refine); any failure falls through to the full MILP
+            t_c = time.perf_counter()
+            coarse = Planner(ccfg, self.world).plan(formula, start=x0)
+            sizes["solve_time"] = time.perf_counter() - t_c  # the coarse plan counts as solving
+            if coarse.ok:
+                hover = coarse.loop_index == ccfg.horizon - 1
+                step = self._solve(formula, cfg, x0, hover, t_call, sizes, coarse)
+                if isinstance(step, PlanResult):
+                    return step
+                if step.outcome in (Outcome.OPTIMAL, Outcome.FEASIBLE):
+                    out, refined = step, True
+                else:
+                    note = f" (the coarse-to-fine shortcut found none: {step.outcome.value})"
+            else:
+                note = f" (coarse plan: {coarse.status.value})"
+        if out is None:
+            loops = {"auto": (True, False), "hover": (True,), "free": (False,)}[cfg.loop]
+            for hover in loops:
+                out = self._solve(formula, cfg, x0, hover, t_call, sizes)
+                if isinstance(out, PlanResult):
+                    return out
+                if out.outcome is not Outcome.INFEASIBLE:
+                    break
         loop_kind = "hover at the end" if hover else "loop chosen by the solver"
         if out.outcome is Outcome.INFEASIBLE:
             return result(PlanStatus.INFEASIBLE, f"no trajectory of {cfg.horizon} steps x {cfg.dt:g} s satisfies it "
                           f"robustly (regions count {cfg.margin:g} m inside/outside) within the speed and "
-                          f"acceleration limits ({cfg.solver} proved the MILP infeasible)", **sizes)
+                          f"acceleration limits ({cfg.solver} proved the MILP infeasible){note}", **sizes)
         if out.outcome is Outcome.TIMEOUT:
-            return result(PlanStatus.TIMEOUT, f"no plan found within the time limit of {cfg.time_limit:g} s", **sizes)
+            return result(PlanStatus.TIMEOUT, f"no plan found within the time limit of {cfg.time_limit:g} s{note}",
+                          **sizes)
         if out.outcome is Outcome.FAILED:
             return result(PlanStatus.ERROR, out.message, **sizes)
         states, inputs = out.X.T.copy(), out.U.T.copy()
@@ -113,10 +123,54 @@ class Planner:
                     objective=out.objective, violations=violations, verified=not violations, **sizes)
         if violations:
             return result(PlanStatus.ERROR, "the solver's plan failed verification: " + "; ".join(violations), **plan)
-        status = PlanStatus.OPTIMAL if out.outcome is Outcome.OPTIMAL else PlanStatus.FEASIBLE
-        why = (f"optimal within the {cfg.mip_gap:g} MIP gap" if status is PlanStatus.OPTIMAL
-               else f"best plan at the solver's limit, not proven optimal: {out.message}")
+        if refined:
+            status, why = self._certify(formula, cfg, x0, hover, out.objective)
+        else:
+            status = PlanStatus.OPTIMAL if out.outcome is Outcome.OPTIMAL else PlanStatus.FEASIBLE
+            why = (f"optimal within the {cfg.mip_gap:g} MIP gap" if status is PlanStatus.OPTIMAL
+                   else f"best plan at the solver's limit, not proven optimal: {out.message}")
         return result(status, f"plan found and verified ({why}; {loop_kind})", **plan)
+
+    def _solve(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, t_call: float,
+               sizes: dict, coarse: Optional[PlanResult] = None):
+        """Build and solve one MILP (restricted to ``coarse``'s schedule when given); updates ``sizes``.
+
+        Returns the solver's outcome, or a finished PlanResult (ERROR/TIMEOUT) when it cannot run."""
+        from .encoding import build  # casadi only from here on
+        from .solve import solve
+
+        def fail(status: PlanStatus, reason: str) -> PlanResult:
+            return PlanResult(status, reason, formula=print_infix(formula), horizon=cfg.horizon, dt=cfg.dt, **sizes)
+
+        try:
+            model = build(formula, self.world, cfg, x0, hover=hover)
+            if coarse is not None:
+                restrict_to_schedule(model, coarse, self.world, cfg)
+        except Exception as e:  # noqa: BLE001
+            return fail(PlanStatus.ERROR, f"could not build the MILP: {e}")
+        sizes.update(build_time=sizes.get("build_time", 0.0) + model_time(t_call, sizes),
+                     num_binaries=model.num_binaries, num_variables=int(model.opti.nx),
+                     num_constraints=int(model.opti.ng), solve_time=sizes.get("solve_time", 0.0))
+        left = cfg.time_limit - (time.perf_counter() - t_call)
+        if left <= 0:
+            return fail(PlanStatus.TIMEOUT, f"time limit {cfg.time_limit:g} s spent building the model")
+        out = solve(model, cfg, left)
+        sizes["solve_time"] += out.solve_time
+        return out
+
+    def _certify(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool,
+                 objective: float) -> tuple[PlanStatus, str]:
+        """Status of a coarse-to-fine plan: OPTIMAL only when a valid lower bound proves the gap."""
+        lb = 0.0
+        if hover and not np.any(x0[6:]):
+            from .bounds import effort_lower_bound
+
+            lb = effort_lower_bound(formula, self.world, x0[:3], cfg.horizon, cfg.dt, cfg.margin)
+        if lb > 0 and objective <= lb * (1 + cfg.mip_gap):
+            return PlanStatus.OPTIMAL, (f"coarse-to-fine schedule; within {100 * (objective / lb - 1):.0f}% of a "
+                                        f"proven lower bound, inside the {cfg.mip_gap:g} MIP gap")
+        gap = f", {100 * (objective / lb - 1):.0f}% above a proven lower bound" if lb > 0 else ""
+        return PlanStatus.FEASIBLE, f"coarse-to-fine schedule, not proven optimal{gap}"
 
     def _start_problem(self, x0: np.ndarray, cfg: PlannerConfig) -> str:
         p = x0[POS]

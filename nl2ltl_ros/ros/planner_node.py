@@ -90,6 +90,9 @@ PLANNER_SPECS = {
     "polish": ParamSpec("Re-solve the LP with the binaries fixed after an early stop"),
     "continuous_semantics": ParamSpec("X-free formulas: hold the formula on the continuous path between "
                                       "knots too, not only at the knots"),
+    "coarse_factor": ParamSpec("Plan first with T/r steps of r*dt and solve the full MILP near that "
+                               "schedule (0 or 1: off)", 0, 20),
+    "coarse_time_share": ParamSpec("Share of time_limit the coarse plan may use", 0.01, 0.99),
 }
 
 

@@ -1,0 +1,102 @@
+"""Coarse-to-fine: let a short-horizon plan choose *when*, then solve the full MILP near it.
+
+Why: the full MILP's LP bound is weak (see :mod:`.bounds`), and most of its
+time goes into *finding* a good discrete schedule (which step is in which
+region), not into the trajectory.  A plan over the same duration with ``r``
+times fewer, ``r`` times longer steps (``T_c = T / r`` knots of ``r·dt``) has
+``r`` times fewer binaries and solves an order of magnitude faster; its
+schedule is close to the fine one's.  So (``coarse_factor = r``):
+
+1. plan at ``(T_c, r·dt)`` (verified like any plan);
+2. build the full ``(T, dt)`` MILP and allow, at fine step ``k``, only what
+   the coarse plan did within ``±r`` steps of ``k``::
+
+       z^a_k ≤ max{ [p^c_j ∈ a] : |k − ρ j| ≤ r }              (being inside a)
+       f^a_{i,k} ≤ max{ [a_i·p^c_j ≥ b_i] : |k − ρ j| ≤ r }     (leaving a by face i)
+       λ_k ≤ [|k − ρ l^c| ≤ r]                                   (loop start)
+
+   with ``ρ = T / T_c`` and ``p^c_j`` the coarse knots.  Continuous variables
+   (the trajectory itself) are untouched, so the fine solve still optimises
+   the motion; only the combinatorics shrink.  Formulas with ``X`` skip all this:
+   they count steps, and a coarse step is ``r`` fine ones.
+3. The restricted MILP's answers are feasible for the full one (it only adds
+   constraints), so its plan is verified and returned as it is.  If it is
+   infeasible, or the coarse plan fails, the planner solves the unrestricted
+   MILP with the time that is left: the shortcut can cost time, never a plan.
+
+Optimality: the restricted optimum is not the full one's.  The planner calls
+it OPTIMAL only when :func:`~.bounds.effort_lower_bound` certifies the
+objective within ``mip_gap`` of a bound that holds for the full problem;
+otherwise FEASIBLE, with the certified gap (when there is a bound) in the reason.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Optional
+
+import numpy as np
+
+from ..ltl.ast import Formula, Unary, subformulas
+from ..ltl.grammar import Op
+from .config import PlannerConfig
+from .results import PlanResult
+from .world import World
+
+if TYPE_CHECKING:
+    from .encoding import Model
+
+MIN_COARSE_STEPS = 5
+
+
+def coarse_config(cfg: PlannerConfig, formula: Formula) -> Optional[PlannerConfig]:
+    """Settings of the coarse plan (same duration), or None when coarse-to-fine is off or pointless.
+
+    Formulas with ``X`` count steps, and a coarse step is not a fine one, so they go straight to
+    the full MILP."""
+    r = int(cfg.coarse_factor)
+    if r <= 1 or cfg.horizon // r < MIN_COARSE_STEPS:
+        return None
+    if any(isinstance(g, Unary) and g.op is Op.NEXT for g in subformulas(formula)):
+        return None
+    tc = int(cfg.horizon) // r
+    return cfg.replace(horizon=tc, dt=cfg.dt * cfg.horizon / tc, coarse_factor=0,
+                       time_limit=max(cfg.time_limit * cfg.coarse_time_share, 0.1))
+
+
+def _windows(flags: np.ndarray, T: int, rho: float, width: int) -> np.ndarray:
+    """flags (T_c, …) of coarse knots → (…, T) fine allowances: 1 where a flagged knot is within ±width."""
+    out = np.zeros(flags.shape[1:] + (T,))
+    for j, row in enumerate(flags):
+        centre = int(round(rho * j))
+        lo, hi = max(0, centre - width), min(T, centre + width + 1)
+        out[..., lo:hi] = np.maximum(out[..., lo:hi], np.asarray(row, float)[..., None])
+    return out
+
+
+def restrict_to_schedule(model: "Model", coarse: PlanResult, world: World, cfg: PlannerConfig) -> int:
+    """Add the window constraints of the module docstring; returns how many binaries stay free."""
+    import casadi as ca
+
+    T, Tc = int(cfg.horizon), int(coarse.horizon)
+    rho, width = T / Tc, max(1, int(round(T / Tc)))
+    P = np.asarray(coarse.states)[:Tc, :3]  # the coarse trace positions (knots 0..T_c-1)
+    o, free = model.opti, 0
+    for name, z in (model.knot_atoms or {}).items():
+        if isinstance(z, ca.DM) or not z.is_symbolic():  # constant, or 1 - Σ faces (restricted below)
+            continue
+        allow = _windows(world.regions[name].contains(P)[:, None], T, rho, width)[0]
+        o.subject_to(z <= ca.DM(allow))
+        free += int(allow.sum())
+    for name, (rows, fb) in (model.knot_faces or {}).items():
+        r = world.regions[name]
+        separates = P @ r.A[rows].T >= r.b[rows][None, :] - 1e-6  # (T_c, faces)
+        allow = _windows(separates, T, rho, width)  # (faces, T)
+        o.subject_to(ca.vec(fb) <= ca.vec(ca.DM(allow)))
+        free += int(allow.sum())
+    if not model.hover:
+        loop = np.zeros((Tc, 1))
+        loop[min(max(coarse.loop_index, 0), Tc - 1)] = 1
+        allow = _windows(loop, T, rho, width)[0]
+        o.subject_to(model.lam <= ca.DM(allow))
+        free += int(allow.sum())
+    return free
