@@ -167,6 +167,10 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", default="benchmarks/results/planner")
     ap.add_argument("--replot", action="store_true", help="only rebuild table and plot from results.json")
+    ap.add_argument("--coarse-factor", type=int, default=PlannerConfig().coarse_factor,
+                    help="PlannerConfig.coarse_factor (0: the full MILP only)")
+    ap.add_argument("--compare", default="benchmarks/results/planner_full_milp",
+                    help="a results folder to compare objectives with (same formulas and horizons)")
     args = ap.parse_args(argv)
     if args.replot:
         replot(Path(args.out), args.full_horizon)
@@ -185,7 +189,8 @@ def main(argv=None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     log = (out / "records.jsonl").open("w")
     for t, f in tqdm(jobs, desc="planning", unit="formula"):
-        cfg = PlannerConfig(horizon=t, dt=args.duration / t, time_limit=args.time_limit)
+        cfg = PlannerConfig(horizon=t, dt=args.duration / t, time_limit=args.time_limit,
+                            coarse_factor=args.coarse_factor)
         planner = Planner(cfg)
         t0 = time.perf_counter()
         r = planner.plan(f["raw"])
@@ -202,12 +207,41 @@ def main(argv=None) -> int:
     meta = {"cpu": platform.processor() or platform.machine(), "cores": os.cpu_count(), "args": vars(args),
             "config": PlannerConfig().to_dict()}
     text, full, samp = report(records, args.full_horizon)
+    text += compare_objectives(records, Path(args.compare), out)
     (out / "results.json").write_text(json.dumps({"meta": meta, "summary_full": full, "summary_sample": samp,
                                                   "records": records}, indent=1))
     (out / "table.md").write_text(text)
     plot(samp, out / "scaling.png")
     print(text)
     return 0
+
+
+def compare_objectives(records: list[dict], other: Path, out: Path) -> str:
+    """Objective ratios (this run / ``other``) on the plans both runs found, as a markdown paragraph."""
+    f = other / "results.json"
+    if not f.is_file() or other.resolve() == out.resolve():
+        return ""
+    base = {(r["raw"], r["horizon"]): r for r in json.loads(f.read_text())["records"]}
+    lines = []
+    for t in sorted({r["horizon"] for r in records}):
+        ratios, lost, gained = [], 0, 0
+        for r in (r for r in records if r["horizon"] == t):
+            b = base.get((r["raw"], t))
+            if b is None:
+                continue
+            ok, bok = r["status"] in ("optimal", "feasible"), b["status"] in ("optimal", "feasible")
+            lost += bok and not ok
+            gained += ok and not bok
+            if ok and bok and b["objective"]:
+                ratios.append(r["objective"] / b["objective"])
+        if ratios:
+            lines.append(f"| {t} | {len(ratios)} | {np.median(ratios):.3f} | {np.percentile(ratios, 5):.3f} | "
+                         f"{np.percentile(ratios, 95):.3f} | {max(ratios):.3f} | {lost} | {gained} |")
+    if not lines:
+        return ""
+    return ("\n**Control effort against " + str(other) + "** (ratio this run / that run, same formulas)\n\n"
+            "| T | plans in both | median | p5 | p95 | max | plans lost | plans gained |\n|---|---|---|---|---|---|---|---|\n"
+            + "\n".join(lines) + "\n")
 
 
 def replot(out: Path, full_horizon: int) -> None:
