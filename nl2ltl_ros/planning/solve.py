@@ -96,6 +96,8 @@ def _run(model: Model, cfg: PlannerConfig, time_limit: float, solution_limit: in
         status = f"{status} ({stats['secondary_return_status']})"
     low = status.lower()
     has_primal = str(stats.get("primal_solution_status", "")).lower() == "feasible"
+    if not has_primal and "primal_solution_status" not in stats and value is not None:
+        has_primal = _satisfies_constraints(model, value)  # cbc reports no solution status
     if ("infeasible" in low or "not feasible" in low) and "unbounded" not in low:
         return Outcome.INFEASIBLE, status, elapsed, None
     if low == "optimal" or (stats.get("success") and "limit" not in low) or "stopped on gap" in low \
@@ -104,6 +106,21 @@ def _run(model: Model, cfg: PlannerConfig, time_limit: float, solution_limit: in
     if "limit" in low or "stopped on time" in low:
         return (Outcome.FEASIBLE, status, elapsed, value) if has_primal else (Outcome.TIMEOUT, status, elapsed, None)
     return Outcome.FAILED, f"{cfg.solver}: {status or 'unknown solver status'}", elapsed, None
+
+
+def _satisfies_constraints(model: Model, value, tol: float = 1e-5) -> bool:
+    """Whether the point a solver returned meets every constraint and integrality (its own claim aside)."""
+    try:
+        opti = model.opti
+        g = np.asarray(value(opti.g), float).ravel()
+        lo, hi = np.asarray(value(opti.lbg), float).ravel(), np.asarray(value(opti.ubg), float).ravel()
+        ints = [np.asarray(value(v), float).ravel() for v in model.discrete]
+    except Exception:  # noqa: BLE001 - no point to evaluate
+        return False
+    scale = 1.0 + np.abs(g)
+    if g.size and (np.any(g < lo - tol * scale) or np.any(g > hi + tol * scale) or not np.all(np.isfinite(g))):
+        return False
+    return all(np.all(np.abs(z - np.round(z)) <= 1e-4) for z in ints)
 
 
 def solve(model: Model, cfg: PlannerConfig, time_limit: float) -> SolveOutcome:

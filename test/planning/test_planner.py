@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from nl2ltl_ros.ltl.infix import parse_infix
-from nl2ltl_ros.planning import Planner, PlanStatus
+from nl2ltl_ros.planning import Planner, PlannerConfig, PlanStatus
 from nl2ltl_ros.planning.dynamics import rollout, start_state
 from nl2ltl_ros.planning.verify import verify_plan
 
@@ -130,3 +130,29 @@ def test_spot_compact_syntax_is_split_against_the_world():
     assert "unknown" not in res.reason
     res = planner.plan("F(Fpink_room)")
     assert res.status.value == "error" and "pink_room" in res.reason
+
+
+def test_a_returned_point_is_checked_against_the_constraints():
+    """cbc reports no primal status at a time limit: the point itself decides FEASIBLE vs TIMEOUT."""
+    import casadi as ca
+
+    from nl2ltl_ros.planning.dynamics import start_state
+    from nl2ltl_ros.planning.encoding import build
+    from nl2ltl_ros.planning.solve import _satisfies_constraints
+
+    world, cfg = corridor(), small_config(horizon=6)
+    model = build(parse_infix("F ( b )"), world, cfg, start_state(world.start), hover=True)
+    model.opti.solver("highs", {"highs": {"output_flag": False}})
+    sol = model.opti.solve()
+    assert _satisfies_constraints(model, sol.value)
+    zeros = [model.opti.x == ca.DM.zeros(model.opti.nx)]  # the origin: start state violated
+    assert not _satisfies_constraints(model, lambda e: model.opti.value(e, zeros))
+    half = [model.opti.x == 0.5 * sol.value(model.opti.x)]
+    assert not _satisfies_constraints(model, lambda e: model.opti.value(e, half))
+
+
+def test_cbc_time_limit_with_an_incumbent_is_feasible_not_timeout():
+    cfg = PlannerConfig(world="drone", horizon=40, solver="cbc", time_limit=4.0, coarse_factor=0, mip_gap=0.0)
+    r = Planner(cfg).plan("~ ( green_room ) U ( orange_room )")
+    assert r.status in (PlanStatus.FEASIBLE, PlanStatus.OPTIMAL), r.reason
+    assert r.verified
