@@ -158,12 +158,16 @@ def main(argv=None) -> int:
     ap.add_argument("--duration", type=float, default=20.0)
     ap.add_argument("--time-limit", type=float, default=30.0)
     ap.add_argument("--out", default="benchmarks/results/planner")
+    ap.add_argument("--coarse-factor", type=int, default=0,
+                    help="ours with coarse-to-fine (PlannerConfig.coarse_factor); 0, the default, compares "
+                         "encoding against encoding on one solver")
     args = ap.parse_args(argv)
     world = load_world("drone")
     rows = []
     tmp = Path(tempfile.mkdtemp())
     for T in args.horizons:
-        cfg = PlannerConfig(horizon=T, dt=args.duration / T, time_limit=args.time_limit, loop="hover")
+        cfg = PlannerConfig(horizon=T, dt=args.duration / T, time_limit=args.time_limit, loop="hover",
+                            coarse_factor=args.coarse_factor)
         planner = Planner(cfg, world)
         for text in tqdm(PROBLEMS, desc=f"T={T}", unit="problem"):
             r = planner.plan(text)

@@ -28,7 +28,6 @@ import math
 import os
 import random
 import sys
-import time
 from pathlib import Path
 
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
@@ -56,6 +55,7 @@ ROW_NAMES = {
     "ours-raw-trie": "FT-Raw, our synthetic corpus", "ours-canonical-trie": "FT-Canonical, our synthetic corpus",
     "ours-raw-none": "FT-Raw, our corpus, NoConstrainedDecoding",
     "ours-canonical-none": "FT-Canonical, our corpus, NoConstrainedDecoding",
+    "union-raw-trie": "FT-Raw, our corpus + paper syn-aug", "union-canonical-trie": "FT-Canonical, our corpus + paper syn-aug",
     "syn-aug-raw-trie": "FT-Raw, synthetic", "syn-aug-raw-trie-nonorm": "FT-Raw, synthetic, no number-word normalisation",
     "syn-aug-canonical-trie": "FT-Canonical, synthetic",
     "syn-aug-raw-grammar": "FT-Raw, synthetic, grammar decoding",
@@ -66,7 +66,8 @@ ROW_NAMES = {
 # Epochs per corpus size: small corpora need many passes, drone's 5900 rows few.
 EPOCHS = {("drone", "syn-aug"): 2.5, ("drone", "syn"): 8, ("cleanup", "syn-aug"): 15, ("cleanup", "syn"): 60,
           ("pick", "syn-aug"): 60, ("pick", "syn"): 100, ("drone", "golden"): 10, ("cleanup", "golden"): 8,
-          ("pick", "golden"): 20, ("drone", "ours"): 4, ("cleanup", "ours"): 25, ("pick", "ours"): 60}
+          ("pick", "golden"): 20, ("drone", "ours"): 4, ("cleanup", "ours"): 25, ("pick", "ours"): 60,
+          ("drone", "union"): 2, ("cleanup", "union"): 12, ("pick", "union"): 30}
 
 
 def our_corpus(args, domain: str) -> Path:
@@ -99,6 +100,15 @@ def trained(args, domain, corpus, labels, train_file, tag=None, epochs=None):
                             seed=args.seed, learning_rate=args.lr, max_minutes=args.max_minutes,
                             num_threads=args.threads))
     return out, res.manifest.training
+
+
+def union_corpus(args, domain: str) -> Path:
+    """Our corpus and the paper's syn-aug in one file: two synthetic pipelines, still no golden data."""
+    out = Path(args.models_dir) / "corpora" / f"{domain}-union-seed{args.seed}.jsonl"
+    if not out.is_file():
+        parts = [our_corpus(args, domain), args.datasets / domain / "syn-aug.jsonl"]
+        out.write_text("".join(p.read_text().rstrip("\n") + "\n" for p in parts))
+    return out
 
 
 def golden_folds(rows, k, seed):
@@ -140,7 +150,7 @@ def save(results, path):
         paper = PAPER.get(key, ("–",) * 3)
         cells = [f"{100 * g['exact']:.1f}" if g else "–" for g in got]
         train_on = "golden-dev k-fold" if key.startswith("golden") else key.split("-raw")[0].split("-canonical")[0]
-        train_on = "ours (rules)" if train_on == "ours" else train_on
+        train_on = {"ours": "ours (rules)", "union": "ours + syn-aug"}.get(train_on, train_on)
         lines.append(f"| {name} | {train_on} | " + " | ".join(cells) + " | " + " | ".join(str(p) for p in paper) + " |")
     lines += ["", "Exact match % on golden-dev (paper: full golden set, BART-large on GPU). The paper columns of the "
               "'our corpus' rows repeat its synthetic-only figures (GPT-3 corpus). Training time per model:", ""]
@@ -188,7 +198,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--datasets", type=Path, default=REPO.parent / "shared" / "datasets")
     ap.add_argument("--domains", nargs="+", default=list(DOMAINS), choices=DOMAINS)
-    ap.add_argument("--stages", nargs="+", default=["synthetic", "ablations"], choices=["synthetic", "ablations", "golden", "ours"])
+    ap.add_argument("--stages", nargs="+", default=["synthetic", "ablations"], choices=["synthetic", "ablations", "golden", "ours", "union"])
     ap.add_argument("--labels", nargs="+", default=["raw", "canonical"])
     ap.add_argument("--models-dir", type=Path, default=Path.home() / ".cache" / "nl2ltl_ros" / "table1")
     ap.add_argument("--out", type=Path, default=REPO / "benchmarks" / "results" / "translator" / "table1")
@@ -230,6 +240,9 @@ def main() -> int:
                 model, tinfo = trained(args, domain, "ours", labels, our_corpus(args, domain))
                 for mode in ("trie", "none"):
                     record(f"ours-{labels}-{mode}", domain, evaluate_model(model, dev, decoding=mode), tinfo)
+            if "union" in args.stages:
+                model, tinfo = trained(args, domain, "union", labels, union_corpus(args, domain))
+                record(f"union-{labels}-trie", domain, evaluate_model(model, dev, decoding="trie"), tinfo)
             if "golden" in args.stages:
                 rows = [json.loads(x) for x in dev.read_text().splitlines() if x.strip()]
                 folds = golden_folds(rows, args.folds, args.seed)
