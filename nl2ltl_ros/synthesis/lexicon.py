@@ -36,6 +36,13 @@ AVOID = (
 #: "do not X b" (base form after a negation)
 ENTER = ("go to", "enter", "go into", "visit", "pass through", "go through", "set foot in")
 ENTERING = ("going to", "entering", "going into", "visiting", "passing through", "going through")
+#: "without X b" for a goal that must merely not *be* in b (F(a ∧ ¬b)): no "through", which
+#: reads as "on the way" (¬b U a)
+VISITING = ("going to", "entering", "going into", "visiting", "being in")
+VISIT = ("go to", "enter", "go into", "visit", "set foot in")
+#: crossing a place on the way somewhere (base form / gerund)
+THROUGH = (("go through", "going through"), ("pass through", "passing through"),
+           ("travel through", "travelling through"), ("cut through", "cutting through"))
 
 #: never, as an imperative over the whole run
 NEVER = ("never go to", "do not ever go to", "never enter", "never visit", "never pass through",

@@ -11,6 +11,8 @@ frame roles it applies to::
     {avoid:a} {avoiding:a}      keep out of a
     {enter:a} {entering:a}      after a negation    ("do not enter a")
     {without:a}    "without entering a"
+    {without_visiting:a}  "without visiting a", {visit:a} "visit a" (never "through")
+    {through:a} / {passing:a}  "pass through a" / "passing through a"
     {never:a}      "never go to a"
     {stay:a} {staying:a}        remain in/on a
     {then}         sequencing connective           ("and then")
@@ -131,6 +133,12 @@ class Realiser:
             return f"{self.choose.pick(self._enter_words(np, lx.ENTERING))} {np}"
         if kind == "without":
             return f"without {self.choose.pick(self._enter_words(np, lx.ENTERING))} {np}"
+        if kind == "visit":
+            return f"{self.choose.pick(self._enter_words(np, lx.VISIT))} {np}"
+        if kind == "without_visiting":
+            return f"without {self.choose.pick(self._enter_words(np, lx.VISITING))} {np}"
+        if kind in ("through", "passing"):
+            return f"{self.choose.pick(lx.THROUGH)[kind == 'passing']} {np}"
         if kind == "never":
             return f"{self.choose.pick(self._enter_words(np, lx.NEVER))} {np}"
         if kind in ("stay", "staying"):

@@ -125,12 +125,13 @@ def test_avoided_place_is_always_negated_and_the_goal_never(domain_name, text, g
 def test_stay_within_keeps_the_region_as_the_one_not_left():
     dom = load_domain("drone")
     f, outs = _paraphrases(dom, "F landmark_1 & G blue_room")
-    stay_words = {"stay", "remain", "staying", "remaining", "keep", "keeping", "leave", "leaving", "within", "inside"}
+    stay_words = {"stay", "remain", "staying", "remaining", "keep", "keeping", "leave", "leaving", "within", "inside",
+                  "outside"}  # "never move outside b", "without stepping outside b"
     for p in outs:
         w = p.text.split()
         i = w.index("blue")
         assert stay_words & set(w[max(0, i - 4): i]), p.text
-        assert not _negated(p.text, "blue", window=2) or "leave" in w or "leaving" in w, p.text
+        assert not _negated(p.text, "blue", window=2) or {"leave", "leaving", "outside"} & set(w), p.text
 
 
 def test_either_reordering_relabels_with_an_equivalent_formula_in_mention_order():
@@ -172,3 +173,12 @@ def test_paraphrases_are_deterministic_under_a_seed_and_vary_across_seeds():
 def test_bad_rules_config_is_a_clear_error():
     with pytest.raises(ValueError, match="noise"):
         RulesConfig(noise=1.5)
+
+
+def test_through_is_kept_for_the_way_there_not_for_the_goal():
+    """'go to a without going through b' means ¬b U a; F(a ∧ ¬b) (just not in b at a) never says it."""
+    dom = load_domain("drone")
+    _, outs = _paraphrases(dom, "F(red_room & !green_room)")
+    assert outs and not any("through green" in _collapse(dom, p.text) for p in outs)
+    _, outs = _paraphrases(dom, "!green_room U red_room")
+    assert any("through green" in _collapse(dom, p.text) for p in outs)
