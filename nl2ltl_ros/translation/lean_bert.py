@@ -107,7 +107,8 @@ class LeanBert2Bert:
             if (getattr(cfg, "position_embedding_type", "absolute") != "absolute" or cfg.hidden_act != "gelu"
                     or getattr(cfg, "chunk_size_feed_forward", 0)):
                 return False
-        return bool(model.config.decoder.add_cross_attention) and not model.training
+        on_cpu = all(p.device.type == "cpu" for p in model.parameters())  # its index tensors are made on the CPU
+        return bool(model.config.decoder.add_cross_attention) and not model.training and on_cpu
 
     @torch.inference_mode()
     def start(self, input_ids: torch.Tensor) -> "LeanDecodingState":
