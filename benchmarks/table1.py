@@ -208,6 +208,9 @@ def main() -> int:
     ap.add_argument("--max-minutes", type=float, default=None, help="per-model training budget")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--threads", type=int, default=1, help="torch threads (1: robust when other jobs share the CPU)")
+    ap.add_argument("--merge", type=Path, nargs="+", default=None,
+                    help="only merge the rows of these results files (runs made in parallel with other --out "
+                         "paths) into --out, then rewrite its table and plot")
     args = ap.parse_args()
     import torch
 
@@ -216,6 +219,14 @@ def main() -> int:
     results = {"rows": {}, "settings": {k: str(v) for k, v in vars(args).items()}}
     if args.out.with_suffix(".json").is_file():  # keep rows of earlier runs (other stages/domains)
         results["rows"] = json.loads(args.out.with_suffix(".json").read_text()).get("rows", {})
+
+    if args.merge:
+        for f in args.merge:
+            for key, per in json.loads(f.read_text()).get("rows", {}).items():
+                results["rows"].setdefault(key, {}).update(per)
+        save(results, args.out)
+        print(args.out.with_suffix(".md").read_text())
+        return 0
 
     def record(key, domain, m, training):
         m = {k: v for k, v in m.items()}
