@@ -66,7 +66,7 @@ TRANSLATOR_SPECS = {
     "max_source_tokens": ParamSpec("Input tokens kept by the tokenizer", 4, 512, read_only=True),
     "length_penalty": ParamSpec("Beam length penalty (0: plain log-probability)", -10.0, 10.0, read_only=True),
     "num_threads": ParamSpec("torch intra-op threads; 0 = torch's default", 0, 64, none_as=0, read_only=True),
-    "lean_decoding": ParamSpec("Beam 1 on the embedded model skips generate (same answers, faster)", read_only=True),
+    "lean_decoding": ParamSpec("The embedded model decodes without generate (same answers, faster)", read_only=True),
 }
 
 

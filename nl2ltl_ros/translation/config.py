@@ -100,8 +100,8 @@ class TranslatorConfig:
     # confidence (probability mass) is computed from.
     length_penalty: float = 0.0
     num_threads: Optional[int] = None  # torch intra-op threads; None leaves torch's default
-    # Beam 1 on the embedded architecture runs a lean forward pass instead of
-    # ``generate`` (same tokens and scores, ~2x faster); False forces ``generate``.
+    # The embedded architecture decodes with a lean forward pass and search instead of
+    # ``generate`` (same beams and scores, about 1.6x faster); False forces ``generate``.
     lean_decoding: bool = True
 
     def validate(self) -> "TranslatorConfig":

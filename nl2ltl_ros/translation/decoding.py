@@ -5,10 +5,10 @@ ranked by plain log-probability (``length_penalty`` 0 by default) because
 the confidence is a probability mass over them.  With beam 1 ``generate``
 reports no sequence score, so it is summed from the raw step logits.
 
-:func:`greedy_lean` is the beam-1 search for the embedded architecture, over
-:class:`~.lean_bert.LeanBert2Bert`: the same constraint interface, the same
-tokens and the same scores as ``generate`` (unconstrained log-probabilities of
-the chosen tokens), without ``generate``'s per-step overhead.
+:func:`greedy_lean` (beam 1) and :func:`beam_lean` are the searches for the
+embedded architecture, over :class:`~.lean_bert.LeanBert2Bert`: the same
+constraint interface, the same beams and the same scores as ``generate``,
+without ``generate``'s per-step overhead.
 """
 
 from __future__ import annotations
@@ -69,7 +69,7 @@ def greedy_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Op
     cstate = constraint.start() if constraint is not None else None
     token, out, score = codec.start_id, [], 0.0
     for _ in range(max_new_tokens):
-        logp = lean.step(state, token)
+        logp = lean.step(state, torch.tensor([token]))[0]
         if cstate is None:
             token = int(torch.argmax(logp))
         else:
@@ -82,3 +82,63 @@ def greedy_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Op
         if cstate is not None:
             cstate = constraint.append(cstate, token)
     return [(out, score)]
+
+
+def beam_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Optional[TokenConstraint],
+              beam_size: int, max_new_tokens: int, max_source_tokens: int) -> list[tuple[list[int], float]]:
+    """One command, beam search over :class:`~.lean_bert.LeanBert2Bert`: ``generate``'s beam search
+    (length penalty 0, ``early_stopping=False``) step for step, so the same beams with the same scores.
+
+    Per step: the ``2k`` best continuations of the ``k`` running hypotheses by summed log-probability
+    (disallowed tokens at −∞); those ending in EOS or at the length limit compete for the ``k``
+    finished slots (only if among the best ``k``), the best ``k`` others keep running.  It stops when
+    no running hypothesis can beat the worst finished one (scores only fall) or nothing can continue.
+    """
+    import torch
+
+    k, neg = beam_size, -1.0e9
+    max_length = max_new_tokens + 1  # with the decoder start token, as ``generate`` counts
+    ids = tokenizer(text, truncation=True, max_length=max_source_tokens, return_tensors="pt")["input_ids"][0]
+    state = lean.start(ids)
+    fill = codec.pad_id or codec.eos_id  # what ``generate`` fills unwritten positions with
+    running = torch.full((k, max_length), fill, dtype=torch.long)
+    running[:, 0] = codec.start_id
+    finished = running.clone()
+    run_scores = torch.full((k,), neg)
+    run_scores[0] = 0.0  # one live hypothesis at first, so the k beams do not start as copies
+    fin_scores, fin_flag = torch.full((k,), neg), torch.zeros(k, dtype=torch.bool)
+    top_k_mask = torch.arange(2 * k) < k
+    improvable, cur_len = True, 1
+    while True:
+        logp = lean.step(state, running[:, cur_len - 1])  # (k, V)
+        if constraint is not None:
+            mask = torch.full_like(logp, float("-inf"))
+            for b in range(k):
+                s = constraint.state_for(tuple(running[b, 1:cur_len].tolist()))
+                allowed = list(constraint.allowed_next(s)) if s is not None else [codec.eos_id, codec.pad_id]
+                mask[b, allowed] = 0.0
+            logp = logp + mask
+        vocab = logp.shape[1]
+        top_scores, top_idx = torch.topk((logp + run_scores[:, None]).reshape(-1), 2 * k)
+        parent, token = top_idx // vocab, top_idx % vocab
+        cand = running[parent].clone()
+        cand[:, cur_len] = token
+        ends = (token == codec.eos_id) | (cur_len + 1 >= max_length)
+        # the best k that go on
+        go_on = top_scores + ends.float() * neg
+        keep = torch.topk(go_on, k)[1]
+        running, run_scores, rows = cand[keep], go_on[keep], parent[keep]
+        # the best k finished so far
+        just_done = ends & top_k_mask
+        offer = top_scores + (0.0 if improvable else neg) + (~just_done).float() * neg
+        best = torch.topk(torch.cat([fin_scores, offer]), k)[1]
+        finished = torch.cat([finished, cand])[best]
+        fin_scores = torch.cat([fin_scores, offer])[best]
+        fin_flag = torch.cat([fin_flag, just_done])[best]
+        state.reorder(rows)
+        cur_len += 1
+        worst = torch.where(fin_flag, fin_scores.min(), torch.tensor(neg))
+        improvable = improvable and bool(torch.any(run_scores[0] > worst))
+        if not improvable or bool(torch.all(ends)):
+            break
+    return [(finished[r, 1:].tolist(), float(fin_scores[r])) for r in range(k)]

@@ -61,13 +61,16 @@ def _norm(x, ln):
 
 
 def _attend(q, k, v, heads: int) -> torch.Tensor:
-    """q (n, H), k/v (m, H) → (n, H)."""
-    n, hid = q.shape
+    """q (B, n, H), k/v (B or 1, m, H) → (B, n, H)."""
+    b, n, hid = q.shape
     d = hid // heads
-    q = q.view(n, heads, d).transpose(0, 1)
-    k = k.view(-1, heads, d).transpose(0, 1)
-    v = v.view(-1, heads, d).transpose(0, 1)
-    return F.scaled_dot_product_attention(q, k, v).transpose(0, 1).reshape(n, hid)
+
+    def split(t):
+        t = t.view(t.shape[0], t.shape[1], heads, d).transpose(1, 2)
+        return t.expand(b, -1, -1, -1) if t.shape[0] != b else t
+
+    out = F.scaled_dot_product_attention(split(q), split(k), split(v))
+    return out.transpose(1, 2).reshape(b, n, hid)
 
 
 def _feed_forward(x, L: _Layer):
@@ -75,13 +78,15 @@ def _feed_forward(x, L: _Layer):
 
 
 def _embed(emb, ids: torch.Tensor, start: int) -> torch.Tensor:
-    pos = torch.arange(start, start + ids.shape[0])
+    """ids (B, n) at positions start.. → (B, n, H)."""
+    pos = torch.arange(start, start + ids.shape[1])
     x = emb.word_embeddings.weight[ids] + emb.position_embeddings.weight[pos] + emb.token_type_embeddings.weight[0]
     return _norm(x, _ln(emb.LayerNorm))
 
 
 class LeanBert2Bert:
-    """Encoder once, then ``step(token)`` → next-token logits (vocab,)."""
+    """Encoder once, then ``step(state, tokens (B,))`` → next-token log-probabilities (B, vocab)
+    for B hypotheses of the same command (B = 1 for greedy search, the beam for beam search)."""
 
     def __init__(self, model):
         enc, dec = model.encoder, model.decoder
@@ -113,7 +118,7 @@ class LeanBert2Bert:
     @torch.inference_mode()
     def start(self, input_ids: torch.Tensor) -> "LeanDecodingState":
         """Encode one unpadded command, input_ids of shape (n,)."""
-        x = _embed(self._enc_emb, input_ids, 0)
+        x = _embed(self._enc_emb, input_ids[None, :], 0)
         for L in self._enc:
             q, k, v = F.linear(x, *L.qkv).chunk(3, dim=-1)
             x = _norm(x + F.linear(_attend(q, k, v, L.heads), *L.o), L.ln1)
@@ -122,9 +127,9 @@ class LeanBert2Bert:
         return LeanDecodingState(cross)
 
     @torch.inference_mode()
-    def step(self, state: "LeanDecodingState", token: int) -> torch.Tensor:
-        """Feed ``token`` at the next position; log-probabilities of the token after it."""
-        x = _embed(self._dec_emb, torch.tensor([token]), state.length)
+    def step(self, state: "LeanDecodingState", tokens: torch.Tensor) -> torch.Tensor:
+        """Feed ``tokens (B,)`` at the next position; log-probabilities (B, vocab) of what follows."""
+        x = _embed(self._dec_emb, tokens[:, None], state.length)
         for i, L in enumerate(self._dec):
             q, k, v = F.linear(x, *L.qkv).chunk(3, dim=-1)
             k, v = state.append(i, k, v)
@@ -134,11 +139,11 @@ class LeanBert2Bert:
             x = _feed_forward(x, L)
         state.length += 1
         h = _norm(F.gelu(F.linear(x, *self._t)), self._tln)
-        return F.linear(h, *self._out)[0].float().log_softmax(-1)
+        return F.linear(h, *self._out)[:, 0].float().log_softmax(-1)
 
 
 class LeanDecodingState:
-    """Cross-attention keys/values of one command and the growing self-attention cache."""
+    """Cross-attention keys/values (1, S, H) of one command and the self-attention cache (B, t, H)."""
 
     def __init__(self, cross: list):
         self.cross = cross
@@ -147,7 +152,13 @@ class LeanDecodingState:
         self.length = 0
 
     def append(self, i: int, k: torch.Tensor, v: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """Layer ``i``'s cache grown by this step's keys/values (B, 1, H) → (B, t, H)."""
         if self.keys[i] is not None:
-            k, v = torch.cat([self.keys[i], k]), torch.cat([self.values[i], v])
+            k, v = torch.cat([self.keys[i], k], dim=1), torch.cat([self.values[i], v], dim=1)
         self.keys[i], self.values[i] = k, v
         return k, v
+
+    def reorder(self, rows: torch.Tensor) -> None:
+        """Keep the cache rows ``rows (B,)``: the hypotheses that survive a beam step, in their new order."""
+        self.keys = [None if k is None else k.index_select(0, rows) for k in self.keys]
+        self.values = [None if v is None else v.index_select(0, rows) for v in self.values]

@@ -21,7 +21,7 @@ from ..ltl.spot_bridge import to_spot_string
 from .base_models import check_model_dir, quiet_transformers
 from .config import DecodingMode, TranslatorConfig
 from .constraints import make_constraint
-from .decoding import generate_beams, greedy_lean
+from .decoding import beam_lean, generate_beams, greedy_lean
 from .results import ModelLoadError
 from .label_codec import codec_from_dict
 from .manifest import Manifest
@@ -44,7 +44,8 @@ class Translator:
         # grammar/none outputs may be longer than any enumerated formula
         self.max_new_tokens = manifest.max_label_tokens * (2 if grammar else 1) + 1
         self._lean = None
-        if self.config.beam_size == 1 and self.config.lean_decoding:
+        # the lean beam search reproduces generate's at length penalty 0 (the default) only
+        if self.config.lean_decoding and (self.config.beam_size == 1 or self.config.length_penalty == 0):
             from .lean_bert import LeanBert2Bert
 
             if LeanBert2Bert.supports(model):
@@ -76,7 +77,7 @@ class Translator:
 
     @property
     def decoding_path(self) -> str:
-        """"lean" (beam 1 on the embedded architecture) or "generate"."""
+        """"lean" (the embedded architecture's own forward pass and search) or "generate"."""
         return "lean" if self._lean is not None else "generate"
 
     # --- input checks -----------------------------------------------------
@@ -127,9 +128,13 @@ class Translator:
 
     def _decode(self, inputs: list[str]) -> list:
         if self._lean is not None:
-            return [greedy_lean(self._lean, self.tokenizer, self.codec, t, constraint=self.constraint,
-                                max_new_tokens=self.max_new_tokens, max_source_tokens=self.config.max_source_tokens)
-                    for t in inputs]
+            if self.config.beam_size == 1:
+                return [greedy_lean(self._lean, self.tokenizer, self.codec, t, constraint=self.constraint,
+                                    max_new_tokens=self.max_new_tokens,
+                                    max_source_tokens=self.config.max_source_tokens) for t in inputs]
+            return [beam_lean(self._lean, self.tokenizer, self.codec, t, constraint=self.constraint,
+                              beam_size=self.config.beam_size, max_new_tokens=self.max_new_tokens,
+                              max_source_tokens=self.config.max_source_tokens) for t in inputs]
         return generate_beams(self.model, self.tokenizer, self.codec, inputs, constraint=self.constraint,
                               beam_size=self.config.beam_size, max_new_tokens=self.max_new_tokens,
                               max_source_tokens=self.config.max_source_tokens,
