@@ -18,3 +18,4 @@ translator_node:
     max_source_tokens: 64
     length_penalty: 0.0
     num_threads: 0            # torch threads; 0 = torch's default
+    lean_decoding: true       # embedded model: own forward pass and search, not generate (same answers)
