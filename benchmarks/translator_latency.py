@@ -3,7 +3,8 @@
 Translates golden-dev commands one at a time (as the ROS node does) and
 reports p50/p90 latency for beams 1/5/10 under trie, grammar and unconstrained
 decoding, plus the trie's overhead over unconstrained decoding at the same beam.
-Targets (issue 4): p50 <= 30 ms at beam 1; trie overhead <= 10%.
+Targets (issue 4): p50 <= 30 ms at beam 1; trie overhead <= 10%.  Each setting is timed on
+both decoding paths (the embedded model's lean search, and ``generate``).
 
     python benchmarks/translator_latency.py --model ~/.cache/nl2ltl_ros/table1/drone-syn-aug-raw
 """
@@ -50,8 +51,8 @@ def main() -> int:
     rows = read_jsonl(args.datasets / probe.domain.name / "golden-dev.jsonl")
     texts = [r["natural"] for r in rows][: args.n]
     out = {"model": str(args.model), "n": len(texts), "load_average_start": os.getloadavg(), "settings": []}
-    # beam 1 runs twice: the lean forward pass (the default) and plain ``generate``
-    settings = [(b, d, lean) for b in args.beams for d in args.decodings for lean in ((True, False) if b == 1 else (True,))]
+    # every setting runs twice: the lean forward pass and search (the default) and plain ``generate``
+    settings = [(b, d, lean) for b in args.beams for d in args.decodings for lean in (True, False)]
     bar = tqdm(total=len(settings), desc="latency", unit="setting")
     for beam, dec, lean in settings:
         tr = Translator.load(args.model, TranslatorConfig(decoding=dec, beam_size=beam, top_k=min(5, beam),
