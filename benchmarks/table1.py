@@ -55,6 +55,8 @@ ROW_NAMES = {
     "ours-raw-trie": "FT-Raw, our synthetic corpus", "ours-canonical-trie": "FT-Canonical, our synthetic corpus",
     "ours-raw-none": "FT-Raw, our corpus, NoConstrainedDecoding",
     "ours-canonical-none": "FT-Canonical, our corpus, NoConstrainedDecoding",
+    "ours-equal-raw-trie": "FT-Raw, our corpus, syn-aug's step budget",
+    "ours-equal-canonical-trie": "FT-Canonical, our corpus, syn-aug's step budget",
     "union-raw-trie": "FT-Raw, our corpus + paper syn-aug", "union-canonical-trie": "FT-Canonical, our corpus + paper syn-aug",
     "syn-aug-raw-trie": "FT-Raw, synthetic", "syn-aug-raw-trie-nonorm": "FT-Raw, synthetic, no number-word normalisation",
     "syn-aug-canonical-trie": "FT-Canonical, synthetic",
@@ -68,6 +70,8 @@ EPOCHS = {("drone", "syn-aug"): 2.5, ("drone", "syn"): 8, ("cleanup", "syn-aug")
           ("pick", "syn-aug"): 60, ("pick", "syn"): 100, ("drone", "golden"): 10, ("cleanup", "golden"): 8,
           ("pick", "golden"): 20, ("drone", "ours"): 4, ("cleanup", "ours"): 25, ("pick", "ours"): 60,
           ("drone", "union"): 2, ("cleanup", "union"): 12, ("pick", "union"): 30}
+# ``ours-equal``: our corpus with exactly the optimiser steps that the syn-aug rows took (same compute).
+SYN_AUG_STEPS = {"drone": 463, "cleanup": 285, "pick": 120}
 
 
 def our_corpus(args, domain: str) -> Path:
@@ -85,20 +89,21 @@ def our_corpus(args, domain: str) -> Path:
     return out
 
 
-def trained(args, domain, corpus, labels, train_file, tag=None, epochs=None):
+def trained(args, domain, corpus, labels, train_file, tag=None, epochs=None, max_steps=None):
     out = Path(args.models_dir) / f"{domain}-{tag or corpus}-{labels}"
-    epochs = (epochs or EPOCHS[(domain, corpus)]) * args.epoch_scale
+    epochs = (epochs or EPOCHS.get((domain, corpus), 1)) * args.epoch_scale
     try:
         m = Manifest.read(out)
         c = m.training["config"]
-        if m.data.get("sha256") == file_sha256(train_file) and (c["epochs"], c["learning_rate"], c.get("freeze_embeddings"),
-                                                                c.get("normalize_numbers")) == (str(epochs), str(args.lr), "True", "True"):
+        if m.data.get("sha256") == file_sha256(train_file) and (
+                c["epochs"], c.get("max_steps"), c["learning_rate"], c.get("freeze_embeddings"),
+                c.get("normalize_numbers")) == (str(epochs), str(max_steps), str(args.lr), "True", "True"):
             return out, m.training
     except Exception:  # noqa: BLE001 - absent or stale: retrain
         pass
     res = train(TrainConfig(domain=domain, train_file=train_file, out_dir=out, labels=labels, epochs=epochs,
-                            seed=args.seed, learning_rate=args.lr, max_minutes=args.max_minutes,
-                            num_threads=args.threads))
+                            max_steps=max_steps, seed=args.seed, learning_rate=args.lr,
+                            max_minutes=args.max_minutes, num_threads=args.threads))
     return out, res.manifest.training
 
 
@@ -150,7 +155,7 @@ def save(results, path):
         paper = PAPER.get(key, ("–",) * 3)
         cells = [f"{100 * g['exact']:.1f}" if g else "–" for g in got]
         train_on = "golden-dev k-fold" if key.startswith("golden") else key.split("-raw")[0].split("-canonical")[0]
-        train_on = {"ours": "ours (rules)", "union": "ours + syn-aug"}.get(train_on, train_on)
+        train_on = {"ours": "ours (rules)", "ours-equal": "ours (rules)", "union": "ours + syn-aug"}.get(train_on, train_on)
         lines.append(f"| {name} | {train_on} | " + " | ".join(cells) + " | " + " | ".join(str(p) for p in paper) + " |")
     lines += ["", "Exact match % on golden-dev (paper: full golden set, BART-large on GPU). The paper columns of the "
               "'our corpus' rows repeat its synthetic-only figures (GPT-3 corpus). Training time per model:", ""]
@@ -198,7 +203,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--datasets", type=Path, default=REPO.parent / "shared" / "datasets")
     ap.add_argument("--domains", nargs="+", default=list(DOMAINS), choices=DOMAINS)
-    ap.add_argument("--stages", nargs="+", default=["synthetic", "ablations"], choices=["synthetic", "ablations", "golden", "ours", "union"])
+    ap.add_argument("--stages", nargs="+", default=["synthetic", "ablations"], choices=["synthetic", "ablations", "golden", "ours", "ours-equal", "union"])
     ap.add_argument("--labels", nargs="+", default=["raw", "canonical"])
     ap.add_argument("--models-dir", type=Path, default=Path.home() / ".cache" / "nl2ltl_ros" / "table1")
     ap.add_argument("--out", type=Path, default=REPO / "benchmarks" / "results" / "translator" / "table1")
@@ -251,6 +256,10 @@ def main() -> int:
                 model, tinfo = trained(args, domain, "ours", labels, our_corpus(args, domain))
                 for mode in ("trie", "none"):
                     record(f"ours-{labels}-{mode}", domain, evaluate_model(model, dev, decoding=mode), tinfo)
+            if "ours-equal" in args.stages:
+                model, tinfo = trained(args, domain, "ours-equal", labels, our_corpus(args, domain),
+                                       max_steps=SYN_AUG_STEPS[domain])
+                record(f"ours-equal-{labels}-trie", domain, evaluate_model(model, dev, decoding="trie"), tinfo)
             if "union" in args.stages:
                 model, tinfo = trained(args, domain, "union", labels, union_corpus(args, domain))
                 record(f"union-{labels}-trie", domain, evaluate_model(model, dev, decoding="trie"), tinfo)
