@@ -48,7 +48,7 @@ PAPER = {
 }
 # Our corpus against the paper's synthetic-only figures (its GPT-3 corpus): the same question, one
 # synthetic pipeline against the other.
-PAPER.update({"ours-raw-trie": PAPER["syn-aug-raw-trie"], "ours-canonical-trie": PAPER["syn-aug-canonical-trie"],
+PAPER.update({"ours-raw-trie": PAPER["syn-aug-raw-trie"], "ours-equal-raw-trie": PAPER["syn-aug-raw-trie"], "ours-canonical-trie": PAPER["syn-aug-canonical-trie"],
               "ours-raw-none": PAPER["syn-aug-raw-none"], "ours-canonical-none": PAPER["syn-aug-canonical-none"]})
 ROW_NAMES = {
     "golden-raw": "FT-Raw, golden k-fold", "golden-canonical": "FT-Canonical, golden k-fold",
