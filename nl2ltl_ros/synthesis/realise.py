@@ -34,6 +34,11 @@ from ..domain import Domain
 from . import lexicon as lx
 
 T = TypeVar("T")
+#: slot → (leading word, verb list) for the slots that name going into a place
+ENTER_SLOTS = {
+    "enter": ("", lx.ENTER), "entering": ("", lx.ENTERING), "without": ("without ", lx.ENTERING),
+    "visit": ("", lx.VISIT), "without_visiting": ("without ", lx.VISITING), "never": ("", lx.NEVER),
+}
 SLOT = re.compile(r"\{(\w+)(?::([\w,]+))?\}")
 
 
@@ -127,20 +132,11 @@ class Realiser:
             return f"{self.choose.pick(lx.ARRIVING)} {np}"
         if kind in ("avoid", "avoiding"):
             return f"{self.choose.pick(lx.AVOID)[kind == 'avoiding']} {np}"
-        if kind == "enter":
-            return f"{self.choose.pick(self._enter_words(np, lx.ENTER))} {np}"
-        if kind == "entering":
-            return f"{self.choose.pick(self._enter_words(np, lx.ENTERING))} {np}"
-        if kind == "without":
-            return f"without {self.choose.pick(self._enter_words(np, lx.ENTERING))} {np}"
-        if kind == "visit":
-            return f"{self.choose.pick(self._enter_words(np, lx.VISIT))} {np}"
-        if kind == "without_visiting":
-            return f"without {self.choose.pick(self._enter_words(np, lx.VISITING))} {np}"
+        if kind in ENTER_SLOTS:  # verbs of going into a place, by how the slot phrases them
+            lead, words = ENTER_SLOTS[kind]
+            return f"{lead}{self.choose.pick(self._enter_words(np, words))} {np}"
         if kind in ("through", "passing"):
             return f"{self.choose.pick(lx.THROUGH)[kind == 'passing']} {np}"
-        if kind == "never":
-            return f"{self.choose.pick(self._enter_words(np, lx.NEVER))} {np}"
         if kind in ("stay", "staying"):
             verb = self.choose.pick(lx.STAY)[kind == "staying"].format(prep=self._prep(np))
             return f"{verb} {np}"
