@@ -18,6 +18,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--start", default=None, help="start position x,y,z (default: the world's)")
     p.add_argument("--solver", default=None, help="highs (default), cbc or gurobi")
     p.add_argument("--time-limit", type=float, default=None, help="seconds for the whole call")
+    p.add_argument("--coarse-factor", type=int, default=None,
+                   help="coarse-to-fine: schedule from a T/N-step plan first (default 4; 0: the full MILP only)")
     p.add_argument("--json", action="store_true", help="print the full result as JSON")
     p.add_argument("--rrd", default=None, metavar="FILE", help="also write a rerun recording")
 
@@ -33,7 +35,8 @@ def _config(args):
     else:
         cfg = PlannerConfig.from_yaml(path)
     changes = {k: v for k, v in (("world", args.world), ("horizon", args.horizon), ("dt", args.dt),
-                                 ("solver", args.solver), ("time_limit", args.time_limit)) if v is not None}
+                                 ("solver", args.solver), ("time_limit", args.time_limit),
+                                 ("coarse_factor", args.coarse_factor)) if v is not None}
     return cfg.replace(**changes) if changes else cfg
 
 

@@ -99,6 +99,11 @@ def test_plan_cli_drone(capsys):
     assert main(["plan", "--formula", "F ( kitchen )"]) == 2
     assert "kitchen" in capsys.readouterr().out
     assert main(["plan", "--formula", "F ( blue_room ) & G ( green_room )"]) == 1
+    for factor in ("0", "4"):
+        assert main(["plan", "--formula", "F ( blue_room & F ( green_room ) )", "--horizon", "20",
+                     "--coarse-factor", factor]) == 0
+        shown = capsys.readouterr().out
+        assert ("coarse-to-fine" in shown) is (factor == "4"), shown
 
 
 def test_concurrent_calls_from_threads():
