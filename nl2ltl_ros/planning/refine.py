@@ -73,30 +73,26 @@ def _windows(flags: np.ndarray, T: int, rho: float, width: int) -> np.ndarray:
     return out
 
 
-def restrict_to_schedule(model: "Model", coarse: PlanResult, world: World, cfg: PlannerConfig) -> int:
-    """Add the window constraints of the module docstring; returns how many binaries stay free."""
+def restrict_to_schedule(model: "Model", coarse: PlanResult, world: World, cfg: PlannerConfig) -> None:
+    """Add the window constraints of the module docstring to ``model``."""
     import casadi as ca
 
     T, Tc = int(cfg.horizon), int(coarse.horizon)
     rho, width = T / Tc, max(1, int(round(T / Tc)))
     P = np.asarray(coarse.states)[:Tc, :3]  # the coarse trace positions (knots 0..T_c-1)
-    o, free = model.opti, 0
+    o = model.opti
     for name, z in (model.knot_atoms or {}).items():
         if isinstance(z, ca.DM) or not z.is_symbolic():  # constant, or 1 - Σ faces (restricted below)
             continue
         allow = _windows(world.regions[name].contains(P)[:, None], T, rho, width)[0]
         o.subject_to(z <= ca.DM(allow))
-        free += int(allow.sum())
     for name, (rows, fb) in (model.knot_faces or {}).items():
         r = world.regions[name]
         separates = P @ r.A[rows].T >= r.b[rows][None, :] - 1e-6  # (T_c, faces)
         allow = _windows(separates, T, rho, width)  # (faces, T)
         o.subject_to(ca.vec(fb) <= ca.vec(ca.DM(allow)))
-        free += int(allow.sum())
     if not model.hover:
         loop = np.zeros((Tc, 1))
         loop[min(max(coarse.loop_index, 0), Tc - 1)] = 1
         allow = _windows(loop, T, rho, width)[0]
         o.subject_to(model.lam <= ca.DM(allow))
-        free += int(allow.sum())
-    return free

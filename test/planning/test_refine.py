@@ -44,7 +44,6 @@ def test_a_failed_shortcut_falls_back_to_the_full_milp(monkeypatch):
     def impossible(model, coarse, world, cfg):
         calls.append(coarse.horizon)
         model.opti.subject_to(model.X[0, 0] >= world.upper[0] + 1.0)  # no fine plan near this schedule
-        return 0
 
     monkeypatch.setattr(planner_module, "restrict_to_schedule", impossible)
     r = Planner(small_config(horizon=24, dt=0.5, coarse_factor=4), corridor()).plan("F ( b & F ( a ) )")
