@@ -1,13 +1,14 @@
 """A lean forward pass of the embedded BERT2BERT model, for one command at a time.
 
-Why: at beam 1 the embedded model's arithmetic is tiny (a 2-layer decoder over
-a 384-wide state and a few dozen output words), yet each ``generate`` step
+Why: the embedded model's arithmetic is tiny (a 2-layer decoder over a
+384-wide state and a few dozen output words), yet each ``generate`` step
 through Hugging Face modules costs about 2 ms of Python dispatch on this CPU,
 against ~0.1 ms of maths.  :class:`LeanBert2Bert` reads the *same* parameters
 (no copy of the model is trained or saved) and runs the post-LN BERT layers
-with plain tensor ops, fused Q/K/V projections and a key/value cache.  The
-ROS node translates one command per request, so it handles one unpadded
-sequence; batches keep ``generate``.
+with plain tensor ops, fused Q/K/V projections and a key/value cache.  One
+unpadded command is encoded once; the decoder then steps ``B`` hypotheses of
+it together (1 for greedy search, the beam for beam search; see
+:mod:`.decoding`).
 
 Formulation (per layer, post-LN, as in BERT)::
 
@@ -15,7 +16,7 @@ Formulation (per layer, post-LN, as in BERT)::
     c = LN(a + W_o' · Attn(W_q' a, W_k' h, W_v' h))      cross-attention (decoder)
     y = LN(c + W_2 · gelu(W_1 c))                         feed-forward
 
-with ``x`` of shape (n, H), the encoder states ``h`` of shape (S, H), and Attn
+with ``x`` of shape (B, n, H), the encoder states ``h`` of shape (1, S, H), and Attn
 the scaled dot-product over ``heads`` heads.  The decoder's self-attention
 keys/values grow by one row per step (causality comes free: only the past is
 cached).  ``test_lean_bert`` checks tokens and scores against ``generate``.
