@@ -99,7 +99,11 @@ class TranslatorConfig:
     # 0 ranks beams by their plain log-probability, which is what the
     # confidence (probability mass) is computed from.
     length_penalty: float = 0.0
-    num_threads: Optional[int] = None  # torch intra-op threads; None leaves torch's default
+    # torch intra-op threads; None leaves torch's default.  1 by default: on a shared
+    # 2-core CPU torch's 2 threads made one command 9x slower (1,274 ms against 137 ms).
+    num_threads: Optional[int] = 1
+    # commands per batched forward pass (translate_batch sorts them by length first)
+    batch_size: int = 32
     # The embedded architecture decodes with a lean forward pass and search instead of
     # ``generate`` (same beams and scores, about 1.6x faster); False forces ``generate``.
     lean_decoding: bool = True
@@ -112,4 +116,6 @@ class TranslatorConfig:
             raise ValueError("confidence_threshold must be in [0, 1]")
         if self.max_input_chars < 1 or self.max_source_tokens < 4:
             raise ValueError("max_input_chars must be >= 1 and max_source_tokens >= 4")
+        if self.batch_size < 1 or (self.num_threads is not None and self.num_threads < 1):
+            raise ValueError("batch_size must be >= 1 and num_threads >= 1 (or None)")
         return self

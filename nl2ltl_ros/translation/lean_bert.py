@@ -1,4 +1,4 @@
-"""A lean forward pass of the embedded BERT2BERT model, for one command at a time.
+"""A lean forward pass of the embedded BERT2BERT model, for one command or a padded batch.
 
 Why: the embedded model's arithmetic is tiny (a 2-layer decoder over a
 384-wide state and a few dozen output words), yet each ``generate`` step
@@ -8,7 +8,9 @@ against ~0.1 ms of maths.  :class:`LeanBert2Bert` reads the *same* parameters
 with plain tensor ops, fused Q/K/V projections and a key/value cache.  One
 unpadded command is encoded once; the decoder then steps ``B`` hypotheses of
 it together (1 for greedy search, the beam for beam search; see
-:mod:`.decoding`).
+:mod:`.decoding`).  :meth:`LeanBert2Bert.start_batch` encodes ``N`` padded
+commands at once (padding masked out of every attention) and gives each
+command ``k`` decoder rows, for the batched searches of :mod:`.batch_decoding`.
 
 Formulation (per layer, post-LN, as in BERT)::
 
@@ -61,8 +63,8 @@ def _norm(x, ln):
     return F.layer_norm(x, x.shape[-1:], ln[0], ln[1], ln[2])
 
 
-def _attend(q, k, v, heads: int) -> torch.Tensor:
-    """q (B, n, H), k/v (B or 1, m, H) → (B, n, H)."""
+def _attend(q, k, v, heads: int, mask: Optional[torch.Tensor] = None) -> torch.Tensor:
+    """q (B, n, H), k/v (B or 1, m, H) → (B, n, H); ``mask`` (B, 1, 1, m) is True at keys to attend to."""
     b, n, hid = q.shape
     d = hid // heads
 
@@ -70,7 +72,7 @@ def _attend(q, k, v, heads: int) -> torch.Tensor:
         t = t.view(t.shape[0], t.shape[1], heads, d).transpose(1, 2)
         return t.expand(b, -1, -1, -1) if t.shape[0] != b else t
 
-    out = F.scaled_dot_product_attention(split(q), split(k), split(v))
+    out = F.scaled_dot_product_attention(split(q), split(k), split(v), attn_mask=mask)
     return out.transpose(1, 2).reshape(b, n, hid)
 
 
@@ -116,16 +118,32 @@ class LeanBert2Bert:
         on_cpu = all(p.device.type == "cpu" for p in model.parameters())  # its index tensors are made on the CPU
         return bool(model.config.decoder.add_cross_attention) and not model.training and on_cpu
 
+    def _encode(self, input_ids: torch.Tensor, mask: Optional[torch.Tensor]) -> torch.Tensor:
+        x = _embed(self._enc_emb, input_ids, 0)
+        for L in self._enc:
+            q, k, v = F.linear(x, *L.qkv).chunk(3, dim=-1)
+            x = _norm(x + F.linear(_attend(q, k, v, L.heads, mask), *L.o), L.ln1)
+            x = _feed_forward(x, L)
+        return x
+
     @torch.inference_mode()
     def start(self, input_ids: torch.Tensor) -> "LeanDecodingState":
         """Encode one unpadded command, input_ids of shape (n,)."""
-        x = _embed(self._enc_emb, input_ids[None, :], 0)
-        for L in self._enc:
-            q, k, v = F.linear(x, *L.qkv).chunk(3, dim=-1)
-            x = _norm(x + F.linear(_attend(q, k, v, L.heads), *L.o), L.ln1)
-            x = _feed_forward(x, L)
+        x = self._encode(input_ids[None, :], None)
         cross = [F.linear(x, *L.ckv).chunk(2, dim=-1) for L in self._dec]
         return LeanDecodingState(cross)
+
+    @torch.inference_mode()
+    def start_batch(self, input_ids: torch.Tensor, attention_mask: torch.Tensor, rows_per_command: int = 1
+                    ) -> "LeanDecodingState":
+        """Encode N padded commands (N, S) at once; the decoder then runs ``rows_per_command``
+        rows per command, command-major (rows n·k … n·k + k − 1 belong to command n)."""
+        keep = attention_mask.bool()[:, None, None, :]  # (N, 1, 1, S)
+        x = self._encode(input_ids, keep)
+        k = rows_per_command
+        cross = [tuple(t.repeat_interleave(k, dim=0) for t in F.linear(x, *L.ckv).chunk(2, dim=-1))
+                 for L in self._dec]
+        return LeanDecodingState(cross, keep.repeat_interleave(k, dim=0))
 
     @torch.inference_mode()
     def step(self, state: "LeanDecodingState", tokens: torch.Tensor) -> torch.Tensor:
@@ -136,7 +154,7 @@ class LeanBert2Bert:
             k, v = state.append(i, k, v)
             x = _norm(x + F.linear(_attend(q, k, v, L.heads), *L.o), L.ln1)
             ck, cv = state.cross[i]
-            x = _norm(x + F.linear(_attend(F.linear(x, *L.cq), ck, cv, L.heads), *L.co), L.ln2)
+            x = _norm(x + F.linear(_attend(F.linear(x, *L.cq), ck, cv, L.heads, state.cross_mask), *L.co), L.ln2)
             x = _feed_forward(x, L)
         state.length += 1
         h = _norm(F.gelu(F.linear(x, *self._t)), self._tln)
@@ -144,10 +162,12 @@ class LeanBert2Bert:
 
 
 class LeanDecodingState:
-    """Cross-attention keys/values (1, S, H) of one command and the self-attention cache (B, t, H)."""
+    """Cross-attention keys/values (1 or B, S, H) with their padding mask, and the self-attention
+    cache (B, t, H)."""
 
-    def __init__(self, cross: list):
+    def __init__(self, cross: list, cross_mask: Optional[torch.Tensor] = None):
         self.cross = cross
+        self.cross_mask = cross_mask  # (B, 1, 1, S), None when unpadded
         self.keys: list[Optional[torch.Tensor]] = [None] * len(cross)
         self.values: list[Optional[torch.Tensor]] = [None] * len(cross)
         self.length = 0
@@ -160,6 +180,10 @@ class LeanDecodingState:
         return k, v
 
     def reorder(self, rows: torch.Tensor) -> None:
-        """Keep the cache rows ``rows (B,)``: the hypotheses that survive a beam step, in their new order."""
+        """Keep the cache rows ``rows (B,)``: the hypotheses that survive a beam step, in their new order
+        (a batch also drops the rows of finished commands this way)."""
+        if self.cross_mask is not None:  # per-row encoder states (a batch): they follow the rows
+            self.cross = [(k.index_select(0, rows), v.index_select(0, rows)) for k, v in self.cross]
+            self.cross_mask = self.cross_mask.index_select(0, rows)
         self.keys = [None if k is None else k.index_select(0, rows) for k in self.keys]
         self.values = [None if v is None else v.index_select(0, rows) for v in self.values]

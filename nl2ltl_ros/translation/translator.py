@@ -27,6 +27,7 @@ from .label_codec import codec_from_dict
 from .manifest import Manifest
 from .results import Candidate, TranslationResult, TranslationStatus
 from .data import normalize_command
+from .text_hygiene import NotText, decode_bytes, repair
 
 TextLike = Union[str, bytes]
 
@@ -82,40 +83,43 @@ class Translator:
 
     # --- input checks -----------------------------------------------------
     def _clean(self, text: TextLike) -> tuple[str, str]:
-        """(text, error); error is empty when the text can be translated."""
-        if isinstance(text, bytes):
-            try:
-                text = text.decode("utf-8")
-            except UnicodeDecodeError as e:
-                return text.decode("utf-8", errors="replace"), f"input is not valid UTF-8 ({e.reason} at byte {e.start})"
-        if not isinstance(text, str):
-            return str(text), f"input must be text, got {type(text).__name__}"
-        if len(text) > self.config.max_input_chars:
-            return text[:200], f"input too long: {len(text)} characters (limit {self.config.max_input_chars})"
-        if not text.strip():
-            return text, "input is empty"
-        if "\ufffd" in text:
-            return text, "input contains undecodable bytes (U+FFFD); send UTF-8 text"
-        return " ".join(text.split()), ""
+        """(text, error); error is empty when the text can be translated.  Damaged text
+        (replacement characters, mojibake, cp1252 bytes) is repaired, see :mod:`.text_hygiene`."""
+        if isinstance(text, (str, bytes, bytearray)) and len(text) > self.config.max_input_chars:
+            shown = text[:200] if isinstance(text, str) else decode_bytes(bytes(text[:200]))
+            return shown, f"input too long: {len(text)} characters (limit {self.config.max_input_chars})"
+        try:
+            fixed = repair(text)
+        except NotText as e:
+            shown = text if isinstance(text, str) else decode_bytes(bytes(text)) if isinstance(
+                text, (bytes, bytearray)) else str(text)
+            return shown[:200], str(e)
+        if not fixed:
+            return fixed, "input is empty"
+        return fixed, ""
 
     # --- translation ------------------------------------------------------
     def translate(self, text: TextLike) -> TranslationResult:
         return self.translate_batch([text])[0]
 
-    def translate_batch(self, texts: Sequence[TextLike], batch_size: int = 16) -> list[TranslationResult]:
+    def translate_batch(self, texts: Sequence[TextLike], batch_size: Optional[int] = None) -> list[TranslationResult]:
+        """One result per text, in order.  Commands are sorted by length and decoded
+        ``batch_size`` at a time (little padding); each gets the answer it gets alone."""
+        size = batch_size or self.config.batch_size
         cleaned = [self._clean(t) for t in texts]
         results: list[Optional[TranslationResult]] = [
             TranslationResult(TranslationStatus.ERROR, t, self.name, error=err) if err else None
             for t, err in cleaned
         ]
-        todo = [i for i, r in enumerate(results) if r is None]
-        for lo in range(0, len(todo), batch_size):
-            chunk = todo[lo : lo + batch_size]
+        inputs = {i: normalize_command(cleaned[i][0], self.manifest.input_normalization)
+                  for i, r in enumerate(results) if r is None}
+        todo = sorted(inputs, key=lambda i: len(self.tokenizer.tokenize(inputs[i])))
+        for lo in range(0, len(todo), size):
+            chunk = todo[lo : lo + size]
             t0 = time.perf_counter()
             try:
-                inputs = [normalize_command(cleaned[i][0], self.manifest.input_normalization) for i in chunk]
                 with self._lock:
-                    beams = self._decode(inputs)
+                    beams = self._decode([inputs[i] for i in chunk])
             except Exception as e:  # noqa: BLE001 - translate never raises
                 for i in chunk:
                     results[i] = TranslationResult(TranslationStatus.ERROR, cleaned[i][0], self.name,
@@ -127,18 +131,21 @@ class Translator:
         return results  # type: ignore[return-value]
 
     def _decode(self, inputs: list[str]) -> list:
+        c = self.config
+        common = dict(constraint=self.constraint, max_new_tokens=self.max_new_tokens,
+                      max_source_tokens=c.max_source_tokens)
+        if self._lean is not None and len(inputs) > 1:
+            from .batch_decoding import beam_batch, greedy_batch  # imports torch: only when used
+
+            if c.beam_size == 1:
+                return greedy_batch(self._lean, self.tokenizer, self.codec, inputs, **common)
+            return beam_batch(self._lean, self.tokenizer, self.codec, inputs, beam_size=c.beam_size, **common)
         if self._lean is not None:
-            if self.config.beam_size == 1:
-                return [greedy_lean(self._lean, self.tokenizer, self.codec, t, constraint=self.constraint,
-                                    max_new_tokens=self.max_new_tokens,
-                                    max_source_tokens=self.config.max_source_tokens) for t in inputs]
-            return [beam_lean(self._lean, self.tokenizer, self.codec, t, constraint=self.constraint,
-                              beam_size=self.config.beam_size, max_new_tokens=self.max_new_tokens,
-                              max_source_tokens=self.config.max_source_tokens) for t in inputs]
-        return generate_beams(self.model, self.tokenizer, self.codec, inputs, constraint=self.constraint,
-                              beam_size=self.config.beam_size, max_new_tokens=self.max_new_tokens,
-                              max_source_tokens=self.config.max_source_tokens,
-                              length_penalty=self.config.length_penalty)
+            if c.beam_size == 1:
+                return [greedy_lean(self._lean, self.tokenizer, self.codec, inputs[0], **common)]
+            return [beam_lean(self._lean, self.tokenizer, self.codec, inputs[0], beam_size=c.beam_size, **common)]
+        return generate_beams(self.model, self.tokenizer, self.codec, inputs, beam_size=c.beam_size,
+                              length_penalty=c.length_penalty, **common)
 
     def _candidates(self, beams) -> list[Candidate]:
         merged: dict = {}

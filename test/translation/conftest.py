@@ -68,5 +68,30 @@ def tiny_bart(tiny_bart_base, pick_corpus, tmp_path_factory) -> Path:
     return out
 
 
+@pytest.fixture(scope="session")
+def random_bert2bert():
+    """A random 2+2-layer BERT2BERT over drone's label words, weights large enough
+    that its greedy choices are decided by margins far above float noise."""
+    import torch
+    from transformers import AutoTokenizer, BertConfig, BertLMHeadModel, BertModel, EncoderDecoderModel
+
+    from nl2ltl_ros.domain import load_domain
+    from nl2ltl_ros.translation.base_models import _set_special_ids, embedded_model_dir
+    from nl2ltl_ros.translation.label_codec import WordCodec, label_vocabulary
+
+    torch.manual_seed(0)
+    tok = AutoTokenizer.from_pretrained(embedded_model_dir())
+    domain = load_domain("drone")
+    codec = WordCodec(label_vocabulary(domain, "raw"))
+    small = dict(hidden_size=32, num_hidden_layers=2, num_attention_heads=4, intermediate_size=64,
+                 max_position_embeddings=128, initializer_range=0.5)
+    enc = BertModel(BertConfig(vocab_size=tok.vocab_size, **small), add_pooling_layer=False)
+    dec = BertLMHeadModel(BertConfig(vocab_size=len(codec.vocab), is_decoder=True, add_cross_attention=True,
+                                     pad_token_id=codec.pad_id, **small))
+    model = EncoderDecoderModel(encoder=enc, decoder=dec).eval()
+    _set_special_ids(model, codec.start_id, codec.eos_id, codec.pad_id)
+    return model, tok, codec, domain
+
+
 def read_rows(path: Path) -> list[dict]:
     return [json.loads(line) for line in Path(path).read_text().splitlines() if line.strip()]

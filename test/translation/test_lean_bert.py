@@ -4,39 +4,14 @@ from __future__ import annotations
 
 import pytest
 
-from nl2ltl_ros.domain import load_domain
 from nl2ltl_ros.translation import TranslationStatus, Translator, TranslatorConfig
 from nl2ltl_ros.translation.constraints import make_constraint
 from nl2ltl_ros.translation.decoding import generate_beams, greedy_lean
-from nl2ltl_ros.translation.label_codec import WordCodec, label_vocabulary
 from nl2ltl_ros.translation.lean_bert import LeanBert2Bert
 
 COMMANDS = ["go to the blue room then the green room", "visit landmark one but avoid the red room",
             "stay on the first floor", "always avoid the third floor until you reach the yellow room",
             "x", "fly fly fly " * 20]
-
-
-@pytest.fixture(scope="module")
-def random_bert2bert():
-    """A random 2+2-layer BERT2BERT over drone's label words, weights large enough
-    that its greedy choices are decided by margins far above float noise."""
-    import torch
-    from transformers import AutoTokenizer, BertConfig, BertLMHeadModel, BertModel, EncoderDecoderModel
-
-    from nl2ltl_ros.translation.base_models import _set_special_ids, embedded_model_dir
-
-    torch.manual_seed(0)
-    tok = AutoTokenizer.from_pretrained(embedded_model_dir())
-    domain = load_domain("drone")
-    codec = WordCodec(label_vocabulary(domain, "raw"))
-    small = dict(hidden_size=32, num_hidden_layers=2, num_attention_heads=4, intermediate_size=64,
-                 max_position_embeddings=128, initializer_range=0.5)
-    enc = BertModel(BertConfig(vocab_size=tok.vocab_size, **small), add_pooling_layer=False)
-    dec = BertLMHeadModel(BertConfig(vocab_size=len(codec.vocab), is_decoder=True, add_cross_attention=True,
-                                     pad_token_id=codec.pad_id, **small))
-    model = EncoderDecoderModel(encoder=enc, decoder=dec).eval()
-    _set_special_ids(model, codec.start_id, codec.eos_id, codec.pad_id)
-    return model, tok, codec, domain
 
 
 @pytest.mark.parametrize("decoding", ["none", "trie", "grammar"])

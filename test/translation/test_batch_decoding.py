@@ -1,0 +1,59 @@
+"""Batched decoding must give every command the answer it gets alone."""
+
+from __future__ import annotations
+
+import pytest
+
+from nl2ltl_ros.translation.batch_decoding import beam_batch, greedy_batch
+from nl2ltl_ros.translation.constraints import make_constraint
+from nl2ltl_ros.translation.decoding import beam_lean, greedy_lean
+from nl2ltl_ros.translation.lean_bert import LeanBert2Bert
+
+# lengths from 1 to ~60 tokens, so the batch is padded and commands finish at different steps
+COMMANDS = ["go to the blue room then the green room", "visit landmark one but avoid the red room",
+            "stay on the first floor", "always avoid the third floor until you reach the yellow room",
+            "x", "fly fly fly " * 20, "head to the purple room", "first the orange room , then landmark 2"]
+
+
+def _same(got, want):
+    assert len(got) == len(want)
+    for (g_ids, g_score), (w_ids, w_score) in zip(got, want):
+        assert g_ids == w_ids
+        assert g_score == pytest.approx(w_score, abs=1e-3)
+
+
+@pytest.mark.parametrize("decoding", ["none", "trie", "grammar"])
+def test_greedy_batch_matches_one_at_a_time(random_bert2bert, decoding):
+    model, tok, codec, domain = random_bert2bert
+    lean, constraint = LeanBert2Bert(model), make_constraint(decoding, domain, "raw", codec)
+    kw = dict(constraint=constraint, max_new_tokens=14, max_source_tokens=64)
+    batch = greedy_batch(lean, tok, codec, COMMANDS, **kw)
+    for text, got in zip(COMMANDS, batch):
+        _same(got, greedy_lean(lean, tok, codec, text, **kw))
+
+
+@pytest.mark.parametrize("decoding, beam", [("none", 3), ("trie", 5), ("grammar", 4)])
+def test_beam_batch_matches_one_at_a_time(random_bert2bert, decoding, beam):
+    model, tok, codec, domain = random_bert2bert
+    lean, constraint = LeanBert2Bert(model), make_constraint(decoding, domain, "raw", codec)
+    kw = dict(constraint=constraint, beam_size=beam, max_new_tokens=14, max_source_tokens=64)
+    batch = beam_batch(lean, tok, codec, COMMANDS, **kw)
+    for text, got in zip(COMMANDS, batch):
+        _same(got, beam_lean(lean, tok, codec, text, **kw))
+
+
+def test_translate_batch_keeps_order_and_answers(tiny_embedded):
+    from nl2ltl_ros.translation import Translator, TranslatorConfig
+
+    tr = Translator.load(tiny_embedded[0], TranslatorConfig(beam_size=3, top_k=3))
+    texts = COMMANDS + ["", COMMANDS[0]]
+    batch = tr.translate_batch(texts, batch_size=4)
+    assert [r.natural for r in batch][: len(COMMANDS)] == [" ".join(t.split()) for t in COMMANDS]
+    assert batch[len(COMMANDS)].status.value == "error"
+    for text, got in zip(texts, batch):
+        if not text:
+            continue
+        alone = tr.translate(text)
+        assert got.formula == alone.formula and got.status is alone.status
+        assert [c.text for c in got.candidates] == [c.text for c in alone.candidates]
+        assert got.confidence == pytest.approx(alone.confidence, abs=1e-3)
