@@ -11,10 +11,12 @@ from .grammar import OP_SPECS, Op
 from .incremental import END
 from .infix import SPOT_STYLE, InfixStyle, parse_infix, print_infix
 from .prefix import parse_prefix, print_prefix
-from .spot_bridge import equivalent, from_spot, to_spot, to_spot_string
+from .limits import MAX_DEPTH, MAX_NODES, FormulaTooLargeError
+from .spot_bridge import equivalent, from_spot, parse_spot, to_spot, to_spot_string
 from .trace import evaluate, evaluate_positions
 
 __all__ = [
+    "MAX_DEPTH", "MAX_NODES", "FormulaTooLargeError", "parse_spot",
     "And", "Atom", "Binary", "CanonicalStyle", "Constant", "END", "F", "FALSE", "Formula", "G",
     "Implies", "InfixStyle", "LTLSyntaxError", "Not", "OP_SPECS", "Op", "Or", "SPOT_STYLE", "TRUE",
     "Unary", "Until", "X", "atoms", "children", "depth", "equivalent", "evaluate",

@@ -21,6 +21,7 @@ from typing import Mapping, Optional
 
 from .ast import Atom, Binary, Constant, Formula, Unary
 from .errors import LTLSyntaxError
+from .limits import MAX_DEPTH, too_deep
 from .grammar import CLOSE, COMMA, DEFAULT_CONSTANT_WORDS, OP_SPECS, OPEN, Op
 from .prefix import tokenize_words
 
@@ -96,6 +97,7 @@ class _CanonicalParser:
         self.text, self.st = text, style
         self.toks = tokenize_words(text)
         self.i = 0
+        self.depth = 0
 
     def error(self, msg: str) -> LTLSyntaxError:
         pos = self.toks[self.i][1] if self.i < len(self.toks) else len(self.text)
@@ -120,6 +122,14 @@ class _CanonicalParser:
         return f
 
     def formula(self) -> Formula:
+        self.depth += 1
+        if self.depth > MAX_DEPTH:
+            raise self.error(too_deep(MAX_DEPTH))
+        f = self._formula()
+        self.depth -= 1
+        return f
+
+    def _formula(self) -> Formula:
         t = self.tok()
         if t is None:
             raise self.error("unexpected end of text, expected a formula")

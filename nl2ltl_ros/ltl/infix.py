@@ -20,6 +20,7 @@ from typing import Collection, Mapping, Optional
 from .ast import Atom, Binary, Constant, Formula, Unary
 from .errors import LTLSyntaxError
 from .grammar import FALSE_SPELLINGS, OP_SPECS, TRUE_SPELLINGS, Op, infix_symbol_table
+from .limits import MAX_DEPTH, too_deep
 
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 _NUMBER = re.compile(r"[0-9]+")
@@ -89,8 +90,23 @@ def _tokenize(text: str) -> list[tuple[str, str, int]]:
                 i += len(p)
                 break
         else:
-            raise LTLSyntaxError(f"unexpected character {c!r}", text, i, syntax="infix")
+            raise LTLSyntaxError(_unexpected(text, i), text, i, syntax="infix")
     return out
+
+
+def _unexpected(text: str, i: int) -> str:
+    """Why character ``i`` does not lex, naming Spot syntax that is valid there but not here."""
+    c = text[i]
+    if c == "[" and (text[i + 1 : i + 2].isdigit() or text[i + 1 : i + 2] in ("*", "=", ":", "-")):
+        return ("bounded operators such as X[3] or F[1..3] (Spot syntax) are not supported here; "
+                "write them out (X X X a) or send the formula in Spot syntax to the planner")
+    if c in "{};":
+        return "SERE operators such as {a;b}[]-> c (Spot syntax) are not supported: they are outside LTL"
+    if text.startswith(("<->", "<=>"), i):
+        return "'<->' (equivalence) is not supported by this parser; write (a -> b) & (b -> a)"
+    if c == "^":
+        return "'^' (xor) is not supported by this parser; write !((a -> b) & (b -> a))"
+    return f"unexpected character {c!r}"
 
 
 class _Parser:
@@ -99,6 +115,7 @@ class _Parser:
         self.known = set(known_atoms) if known_atoms is not None else None
         self.toks = _tokenize(text)
         self.i = 0
+        self.depth = 0
 
     def error(self, msg: str, pos: Optional[int] = None) -> LTLSyntaxError:
         if pos is None:
@@ -123,6 +140,15 @@ class _Parser:
             raise self.error(f"unexpected {self.toks[self.i][1]!r} after a complete formula")
         return f
 
+    def nested(self, parse, *args) -> Formula:
+        """``parse(*args)`` one nesting level deeper (an error past MAX_DEPTH, never a RecursionError)."""
+        self.depth += 1
+        if self.depth > MAX_DEPTH:
+            raise self.error(too_deep(MAX_DEPTH))
+        f = parse(*args)
+        self.depth -= 1
+        return f
+
     def expr(self, min_prec: int) -> Formula:
         left = self.unary()
         while True:
@@ -131,7 +157,7 @@ class _Parser:
                 return left
             self.i += 1
             spec = OP_SPECS[op]
-            right = self.expr(spec.precedence if spec.right_assoc else spec.precedence + 1)
+            right = self.nested(self.expr, spec.precedence if spec.right_assoc else spec.precedence + 1)
             left = Binary(op, left, right)
 
     def unary(self) -> Formula:
@@ -144,7 +170,7 @@ class _Parser:
             return Atom(val)
         if val == "(":
             self.i += 1
-            f = self.expr(0)
+            f = self.nested(self.expr, 0)
             t = self.peek()
             if t is None or t[1] != ")" or t[0] == "quoted":
                 raise self.error(f"expected ')' to close '(' at position {pos}")
@@ -155,7 +181,7 @@ class _Parser:
             if OP_SPECS[op].arity != 1:
                 raise self.error(f"binary operator {val!r} where an operand was expected")
             self.i += 1
-            return Unary(op, self.unary())
+            return Unary(op, self.nested(self.unary))
         if kind == "punct":
             raise self.error(f"unexpected {val!r}, expected an operand")
         self.i += 1
@@ -166,7 +192,9 @@ class _Parser:
         if val[0].isdigit():
             raise self.error(f"{val!r} is not an atom or constant", pos)
         if len(val) > 1 and all(ch in _GLUABLE for ch in val) and (self.known is None or val not in self.known):
-            f = self.unary()  # Spot prints ``XX(0)``, ``GF(a)``: a run of unary operators
+            self.depth += len(val) - 1  # each glued operator is a level
+            f = self.nested(self.unary)  # Spot prints ``XX(0)``, ``GF(a)``: a run of unary operators
+            self.depth -= len(val) - 1
             for ch in reversed(val):
                 f = Unary(_GLUABLE[ch], f)
             return f
@@ -181,6 +209,8 @@ class _Parser:
             ops.append(_GLUABLE[val[k]])
             k += 1
             if val[k:] in self.known:
+                if self.depth + len(ops) > MAX_DEPTH:
+                    raise self.error(too_deep(MAX_DEPTH), pos)
                 f: Formula = Atom(val[k:])
                 for op in reversed(ops):
                     f = Unary(op, f)

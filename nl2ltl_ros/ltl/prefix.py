@@ -13,6 +13,7 @@ from typing import Mapping, Optional
 
 from .ast import Atom, Binary, Constant, Formula, Unary
 from .errors import LTLSyntaxError
+from .limits import MAX_DEPTH, too_deep
 from .grammar import FALSE_SPELLINGS, OP_SPECS, TRUE_SPELLINGS, prefix_symbol_table
 
 _SYMBOLS = prefix_symbol_table()
@@ -46,8 +47,10 @@ def parse_prefix(text: str, letters: Optional[Mapping[str, str]] = None, *, stri
         raise LTLSyntaxError("empty formula", text, 0, syntax="prefix")
     pos = 0
 
-    def node() -> Formula:
+    def node(depth: int = 1) -> Formula:
         nonlocal pos
+        if depth > MAX_DEPTH:
+            raise LTLSyntaxError(too_deep(MAX_DEPTH), text, toks[min(pos, len(toks) - 1)][1], syntax="prefix")
         if pos >= len(toks):
             raise LTLSyntaxError("unexpected end of formula, expected an operand", text, len(text), syntax="prefix")
         tok, at = toks[pos]
@@ -57,9 +60,9 @@ def parse_prefix(text: str, letters: Optional[Mapping[str, str]] = None, *, stri
         op = _SYMBOLS.get(tok)
         if op is not None:
             if OP_SPECS[op].arity == 1:
-                return Unary(op, node())
-            left = node()
-            return Binary(op, left, node())
+                return Unary(op, node(depth + 1))
+            left = node(depth + 1)
+            return Binary(op, left, node(depth + 1))
         if tok in TRUE_SPELLINGS:
             return Constant(True)
         if tok in FALSE_SPELLINGS:

@@ -12,6 +12,7 @@ from typing import Mapping
 
 from .ast import FALSE, TRUE, Atom, Binary, Constant, Formula, Unary, atoms, rename_atoms
 from .grammar import Op
+from .limits import MAX_DEPTH, MAX_NODES, FormulaTooLargeError, too_deep, too_large
 
 
 def _spot():
@@ -46,12 +47,58 @@ def to_spot_string(f: Formula) -> str:
     return print_infix(f, SPOT_STYLE)
 
 
-def from_spot(sf) -> Formula:
+def _measure(sf) -> tuple[int, int]:
+    """Nodes and depth that :func:`from_spot` would build, computed on Spot's shared DAG
+    (iteratively, no tree built): ``<->`` and ``xor`` double their operands."""
+    spot = _spot()
+    supported = {spot.op_ap, spot.op_tt, spot.op_ff, spot.op_Not, spot.op_X, spot.op_F, spot.op_G,
+                 spot.op_And, spot.op_Or, spot.op_U, spot.op_Implies, spot.op_R, spot.op_W, spot.op_M,
+                 spot.op_Equiv, spot.op_Xor}
+    memo: dict = {}
+    stack = [sf]
+    while stack:
+        g = stack[-1]
+        if g.kind() not in supported:
+            raise ValueError(f"Spot operator {g.kindstr()} is not supported: only LTL operators are "
+                             "(no SEREs, PSL or bounded operators beyond X[n], F[n..m], G[n..m])")
+        kids = [g[i] for i in range(g.size())]
+        todo = [c for c in kids if c not in memo]
+        if todo:
+            stack.extend(todo)
+            continue
+        stack.pop()
+        sizes = [memo[c][0] for c in kids]
+        depth = 1 + max((memo[c][1] for c in kids), default=0)
+        k = g.kind()
+        if k in (spot.op_And, spot.op_Or):
+            n = len(kids) - 1 + sum(sizes)
+            depth = len(kids) - 1 + max(memo[c][1] for c in kids)
+        elif k in (spot.op_Equiv, spot.op_Xor, spot.op_W, spot.op_M, spot.op_R):
+            n = 4 + 2 * sum(sizes)  # an upper bound of every rewriting below
+            depth += 3
+        else:
+            n = 1 + sum(sizes)
+        memo[g] = (n, depth)
+    return memo[sf]
+
+
+def from_spot(sf, *, max_nodes: int = MAX_NODES, max_depth: int = MAX_DEPTH) -> Formula:
     """A ``spot.formula`` as our AST.  R, W, M, <->, xor are rewritten into
-    the core grammar; n-ary ∧/∨ become left-nested binary nodes."""
+    the core grammar; n-ary ∧/∨ become left-nested binary nodes.  A result over
+    ``max_nodes`` nodes or ``max_depth`` levels raises :class:`FormulaTooLargeError`
+    before anything is built."""
+    nodes, depth = _measure(sf)
+    if nodes > max_nodes:
+        raise FormulaTooLargeError(too_large(nodes, max_nodes))
+    if depth > max_depth:
+        raise FormulaTooLargeError(too_deep(max_depth))
+    return _convert(sf)
+
+
+def _convert(sf) -> Formula:
     spot = _spot()
     k = sf.kind()
-    kids = [from_spot(sf[i]) for i in range(sf.size())]
+    kids = [_convert(sf[i]) for i in range(sf.size())]
     if k == spot.op_ap:
         return Atom(sf.ap_name())
     if k == spot.op_tt:
@@ -71,6 +118,9 @@ def from_spot(sf) -> Formula:
         return Binary(Op.UNTIL, *kids)
     if k == spot.op_Implies:
         return Binary(Op.IMPLIES, *kids)
+    if len(kids) != 2:
+        raise ValueError(f"Spot operator {sf.kindstr()} is not supported: it is outside LTL "
+                         "(SEREs, bounded or PSL operators)")
     a, b = kids
     neg = lambda g: Unary(Op.NOT, g)  # noqa: E731
     if k == spot.op_R:
@@ -83,7 +133,24 @@ def from_spot(sf) -> Formula:
         return Binary(Op.AND, Binary(Op.IMPLIES, a, b), Binary(Op.IMPLIES, b, a))
     if k == spot.op_Xor:
         return neg(Binary(Op.AND, Binary(Op.IMPLIES, a, b), Binary(Op.IMPLIES, b, a)))
-    raise ValueError(f"Spot operator {sf.kindstr()} is outside the LTL grammar")
+    raise ValueError(f"Spot operator {sf.kindstr()} is not supported: it is outside LTL "
+                     "(SEREs, bounded or PSL operators)")
+
+
+def parse_spot(text: str, *, max_nodes: int = MAX_NODES, max_depth: int = MAX_DEPTH) -> Formula:
+    """A formula in Spot syntax (what the translator sends: ``F(a & Fb)``), else in our infix.
+
+    Raises :class:`LTLSyntaxError` (positioned, from our parser, when Spot does not read
+    it either), :class:`FormulaTooLargeError` past the bounds, and ``ValueError`` for Spot
+    operators outside LTL.  Spot parses iteratively, so deep nesting is safe to hand it.
+    """
+    from .infix import parse_infix
+
+    try:
+        sf = _spot().formula(text)
+    except SyntaxError:
+        return parse_infix(text)  # our message has a position; raises LTLSyntaxError
+    return from_spot(sf, max_nodes=max_nodes, max_depth=max_depth)
 
 
 def _safe_names(*fs: Formula) -> Mapping[str, str]:

@@ -14,6 +14,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping, Optional, Sequence, Union
 
+from ..config_meta import load_params_file, meta
+from ..config_meta import problems as range_problems
+
 SOLVERS = ("highs", "cbc", "gurobi")
 LOOPS = ("auto", "hover", "free")
 
@@ -50,28 +53,29 @@ class PlannerConfig:
     ``hover`` first and falls back to ``free`` when that is infeasible.
     """
 
-    world: str = "drone"
-    horizon: int = 40
-    dt: float = 0.5
-    solver: str = "highs"
-    time_limit: float = 10.0
-    start: Sequence[float] = field(default_factory=list)
-    max_velocity: float = 2.0
-    max_acceleration: float = 3.0
-    max_attitude: float = 0.5
-    max_attitude_rate: float = 2.0
-    max_attitude_accel: float = 6.0
-    margin: float = 0.02
-    mip_gap: float = 0.2
-    max_improving_solutions: int = 0
-    loop: str = "auto"
-    polish: bool = True
-    threads: int = 1
-    dense_samples: int = 10
-    segment_constraints: bool = True
-    continuous_semantics: bool = True
-    coarse_factor: int = 4
-    coarse_time_share: float = 0.3
+    world: str = field(default="drone", metadata=meta("World: config/worlds/<world>.yaml or a path to a world YAML", read_only=True))
+    horizon: int = field(default=40, metadata=meta("T, the number of time steps of the plan", 1, 400))
+    dt: float = field(default=0.5, metadata=meta("Step length [s]", 0.01, 10.0))
+    solver: str = field(default="highs", metadata=meta("MILP solver", choices=SOLVERS))
+    time_limit: float = field(default=10.0, metadata=meta("Seconds per plan, model building included", 0.1, 3600.0))
+    start: Sequence[float] = field(default_factory=list, metadata=meta(
+        "Start: [x, y, z] or a 12D state; empty = the world's start"))
+    max_velocity: float = field(default=2.0, metadata=meta("Per-axis speed limit [m/s]", 1e-3, 100.0))
+    max_acceleration: float = field(default=3.0, metadata=meta("Per-axis acceleration limit [m/s^2]", 1e-3, 100.0))
+    max_attitude: float = field(default=0.5, metadata=meta("Roll/pitch/yaw limit [rad]", 1e-3, 3.2))
+    max_attitude_rate: float = field(default=2.0, metadata=meta("Attitude rate limit [rad/s]", 1e-3, 100.0))
+    max_attitude_accel: float = field(default=6.0, metadata=meta("Attitude acceleration limit [rad/s^2]", 1e-3, 1000.0))
+    margin: float = field(default=0.02, metadata=meta("Inside/outside a region counts only this far from its boundary [m]", 0.0, 1.0))
+    mip_gap: float = field(default=0.2, metadata=meta("Relative MIP optimality gap", 0.0, 1.0))
+    max_improving_solutions: int = field(default=0, metadata=meta("Stop branch and bound after this many improving plans (0: run to mip_gap)", 0, 1000))
+    loop: str = field(default="auto", metadata=meta("Loop-back step: auto (hover, else free), hover (end hovering), free", choices=LOOPS))
+    polish: bool = field(default=True, metadata=meta("Re-solve the LP with the binaries fixed after an early stop"))
+    threads: int = field(default=1, metadata=meta("Solver threads", 1, 64))
+    dense_samples: int = field(default=10, metadata=meta("Verifier samples per step between knots", 1, 1000))
+    segment_constraints: bool = field(default=True, metadata=meta("Constrain the straight segments between knots too"))
+    continuous_semantics: bool = field(default=True, metadata=meta("X-free formulas: hold the formula on the continuous path between knots too, not only at the knots"))
+    coarse_factor: int = field(default=4, metadata=meta("Plan first with T/r steps of r*dt and solve the full MILP near that schedule (0 or 1: off)", 0, 20))
+    coarse_time_share: float = field(default=0.3, metadata=meta("Share of time_limit the coarse plan may use", 0.01, 0.99))
 
     def __post_init__(self) -> None:
         self.start = [float(v) for v in (self.start or [])]
@@ -101,7 +105,8 @@ class PlannerConfig:
             out.append(f"coarse_time_share must be in (0, 1), got {self.coarse_time_share!r}")
         if self.dense_samples < 1:
             out.append("dense_samples must be >= 1")
-        return out
+        named = {q.split(" ")[0] for q in out}  # fields the checks above already reported
+        return out + [p for p in range_problems(self) if p.split("=")[0] not in named]  # field metadata
 
     def replace(self, **changes: Any) -> "PlannerConfig":
         return dataclasses.replace(self, **changes)
@@ -122,10 +127,5 @@ class PlannerConfig:
 
     @classmethod
     def from_yaml(cls, path: Union[str, Path], node: Optional[str] = "planner_node") -> "PlannerConfig":
-        """Read a ROS params file (``node: ros__parameters: {...}``) or a flat mapping."""
-        import yaml
-
-        data = yaml.safe_load(Path(path).read_text()) or {}
-        if node and node in data:
-            data = data[node].get("ros__parameters", {})
-        return cls.from_dict(data)
+        """Read a ROS params file (``node:`` or ``/**:`` with ``ros__parameters: {...}``) or a flat mapping."""
+        return cls.from_dict(load_params_file(path, node or "planner_node"))  # node: or /**: forms

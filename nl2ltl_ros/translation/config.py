@@ -9,9 +9,12 @@ that names the field, so every entry point reports the same error.
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Optional
+
+from ..config_meta import meta
+from ..config_meta import problems as range_problems
 
 
 class LabelType(str, enum.Enum):
@@ -39,8 +42,16 @@ class TrainConfig:
     out_dir: Path
     base_model: str = EMBEDDED          # "embedded", a local folder, or a hub id
     labels: str = LabelType.RAW.value
-    max_steps: Optional[int] = None     # wins over epochs when set
-    epochs: float = 10.0
+    # The budget: by default (both None) a step ceiling derived from the corpus size
+    # (validation.auto_budget); max_steps wins over epochs when both are set.
+    max_steps: Optional[int] = None
+    epochs: Optional[float] = None
+    # Held out of the training corpus itself, stratified by formula: exact match on it
+    # picks the best checkpoint and stops training when it stops improving.  0 turns
+    # validation off (train the whole budget, keep the last weights).
+    validation_fraction: float = 0.1
+    max_validation_rows: int = 400
+    patience: int = 4                   # evaluations without a new best before stopping
     max_minutes: Optional[float] = None  # wall-clock budget; training stops cleanly when spent
     seed: int = 0
     batch_size: int = 32
@@ -75,8 +86,10 @@ class TrainConfig:
             raise ValueError(f"training file not found: {self.train_file}")
         if self.max_steps is not None and self.max_steps < 1:
             raise ValueError("max_steps must be >= 1")
-        if self.epochs <= 0:
+        if self.epochs is not None and self.epochs <= 0:
             raise ValueError("epochs must be > 0")
+        if not 0.0 <= self.validation_fraction < 0.5 or self.max_validation_rows < 1 or self.patience < 1:
+            raise ValueError("validation_fraction must be in [0, 0.5), max_validation_rows and patience >= 1")
         if self.max_minutes is not None and self.max_minutes <= 0:
             raise ValueError("max_minutes must be > 0")
         if self.batch_size < 1 or self.learning_rate <= 0:
@@ -88,25 +101,34 @@ class TrainConfig:
 
 @dataclass
 class TranslatorConfig:
-    decoding: str = DecodingMode.TRIE.value
-    beam_size: int = 5
-    top_k: int = 5
+    decoding: str = field(default=DecodingMode.TRIE.value, metadata=meta(
+        "Decoding: trie (only the domain's formulas), grammar (any well-formed formula over its APs), "
+        "none (unconstrained)", choices=[m.value for m in DecodingMode], read_only=True))
+    beam_size: int = field(default=5, metadata=meta("Beam width of the decoder", 1, 64, read_only=True))
+    top_k: int = field(default=5, metadata=meta("Candidates reported with each answer (for clarification)", 1, 50,
+                                                read_only=True))
     # Below this confidence the result is CLARIFY: the robot should ask
     # rather than act on a guess.
-    confidence_threshold: float = 0.5
-    max_input_chars: int = 2000
-    max_source_tokens: int = 64
+    confidence_threshold: float = field(default=0.5, metadata=meta(
+        "Below this confidence the answer is status clarify", 0.0, 1.0, read_only=True))
+    max_input_chars: int = field(default=2000, metadata=meta("Longest input the model reads", 1, 1_000_000,
+                                                             read_only=True))
+    max_source_tokens: int = field(default=64, metadata=meta("Input tokens kept by the tokenizer", 4, 512,
+                                                             read_only=True))
     # 0 ranks beams by their plain log-probability, which is what the
     # confidence (probability mass) is computed from.
-    length_penalty: float = 0.0
+    length_penalty: float = field(default=0.0, metadata=meta(
+        "Beam length penalty (0: plain log-probability)", -10.0, 10.0, read_only=True))
     # torch intra-op threads; None leaves torch's default.  1 by default: on a shared
     # 2-core CPU torch's 2 threads made one command 9x slower (1,274 ms against 137 ms).
-    num_threads: Optional[int] = 1
+    num_threads: Optional[int] = field(default=1, metadata=meta(
+        "torch intra-op threads; 0 = torch's default", 0, 64, none_as=0, read_only=True))
     # commands per batched forward pass (translate_batch sorts them by length first)
-    batch_size: int = 32
+    batch_size: int = field(default=32, metadata=meta("Commands per batched forward pass", 1, 4096, read_only=True))
     # The embedded architecture decodes with a lean forward pass and search instead of
     # ``generate`` (same beams and scores, about 1.6x faster); False forces ``generate``.
-    lean_decoding: bool = True
+    lean_decoding: bool = field(default=True, metadata=meta(
+        "The embedded model decodes without generate (same answers, faster)", read_only=True))
 
     def validate(self) -> "TranslatorConfig":
         DecodingMode(self.decoding)
@@ -118,4 +140,6 @@ class TranslatorConfig:
             raise ValueError("max_input_chars must be >= 1 and max_source_tokens >= 4")
         if self.batch_size < 1 or (self.num_threads is not None and self.num_threads < 1):
             raise ValueError("batch_size must be >= 1 and num_threads >= 1 (or None)")
+        for problem in range_problems(self):  # ranges from the fields' metadata
+            raise ValueError(problem)
         return self
