@@ -16,7 +16,7 @@ plan that starts and ends at rest (``hover`` lasso, start velocity 0):
   ``∫|u_i| ≥ 2·(Σ_j √D_j)² / ((T−1)·dt)``.
 
 Hence ``J ≥ Σ_i 2·C_i / ((T−1)·dt)`` with ``C_i`` the least ``(Σ_j √D_j)²``
-over 1D paths from the start through the ε-shrunk intervals of the boxes the
+over 1D paths from the start through the (closed) intervals of the boxes the
 formula must visit in order (``F χ``, ``F(χ ∧ F ψ)``, ``… U ψ``: the positive box atoms of each
 propositional target, intersected).  Each top-level conjunct gives a bound;
 the largest is used.  Targets that are not boxes are skipped (still valid).
@@ -35,13 +35,13 @@ from .precheck import conjuncts, is_propositional
 from .world import World
 
 
-def _box(target: Formula, world: World, eps: float) -> Optional[tuple[np.ndarray, np.ndarray]]:
+def _box(target: Formula, world: World) -> Optional[tuple[np.ndarray, np.ndarray]]:
     """Intersection of the positive atom boxes among ``target``'s conjuncts (None: no constraint)."""
     lo, hi, found = world.lower.copy(), world.upper.copy(), False
     for c in conjuncts(target):
         if isinstance(c, Atom) and world.regions[c.name].is_box:
             blo, bhi = world.regions[c.name].box
-            lo, hi, found = np.maximum(lo, blo + eps), np.minimum(hi, bhi - eps), True
+            lo, hi, found = np.maximum(lo, blo), np.minimum(hi, bhi), True
     return (lo, hi) if found and np.all(lo <= hi) else None
 
 
@@ -90,8 +90,7 @@ def _legs_cost(p0: float, intervals: list[tuple[float, float]]) -> float:
     return float(best)
 
 
-def effort_lower_bound(formula: Formula, world: World, start: np.ndarray, horizon: int, dt: float,
-                       eps: float) -> float:
+def effort_lower_bound(formula: Formula, world: World, start: np.ndarray, horizon: int, dt: float) -> float:
     """Lower bound on ``dt·Σ||u||_1`` for hover-terminated plans from rest at ``start (3,)``."""
     if horizon < 2:
         return 0.0
@@ -102,7 +101,7 @@ def effort_lower_bound(formula: Formula, world: World, start: np.ndarray, horizo
             seq = _sequence(c.operand)
         elif isinstance(c, Binary) and c.op is Op.UNTIL and is_propositional(c.right):
             seq = [c.right]
-        boxes = [b for b in (_box(t, world, eps) for t in seq) if b is not None]
+        boxes = [b for b in (_box(t, world) for t in seq) if b is not None]
         if not boxes:
             continue
         cost = sum(_legs_cost(float(start[i]), [(b[0][i], b[1][i]) for b in boxes]) for i in range(3))

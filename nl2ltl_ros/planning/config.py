@@ -29,8 +29,9 @@ class PlannerConfig:
     ``T·dt``).  Limits are per axis (box bounds, ∞-norm): ``max_velocity`` [m/s],
     ``max_acceleration`` [m/s²] on the position channels; ``max_attitude``
     [rad], ``max_attitude_rate`` [rad/s], ``max_attitude_accel`` [rad/s²] on
-    the three attitude angles.  ``margin`` [m]: a knot counts as inside
-    (outside) a region only ``margin`` away from its boundary, so small solver
+    the three attitude angles.  Regions are closed (a point on a face two
+    regions share is in both); ``margin`` [m]: a knot counts as outside a
+    region (or obstacle) only ``margin`` away from it, so small solver
     tolerances never flip an AP.  ``dense_samples``: samples per step used by
     the verifier between knots.  ``time_limit`` [s] bounds the whole call
     (model building included); ``mip_gap`` is the relative optimality gap.
@@ -65,7 +66,7 @@ class PlannerConfig:
     max_attitude: float = field(default=0.5, metadata=meta("Roll/pitch/yaw limit [rad]", 1e-3, 3.2))
     max_attitude_rate: float = field(default=2.0, metadata=meta("Attitude rate limit [rad/s]", 1e-3, 100.0))
     max_attitude_accel: float = field(default=6.0, metadata=meta("Attitude acceleration limit [rad/s^2]", 1e-3, 1000.0))
-    margin: float = field(default=0.02, metadata=meta("Inside/outside a region counts only this far from its boundary [m]", 0.0, 1.0))
+    margin: float = field(default=0.02, metadata=meta("Outside a region counts only this far from it (regions are closed) [m]", 0.0, 1.0))
     mip_gap: float = field(default=0.2, metadata=meta("Relative MIP optimality gap", 0.0, 1.0))
     max_improving_solutions: int = field(default=0, metadata=meta("Stop branch and bound after this many improving plans (0: run to mip_gap)", 0, 1000))
     loop: str = field(default="auto", metadata=meta("Loop-back step: auto (hover, else free), hover (end hovering), free", choices=LOOPS))

@@ -34,8 +34,12 @@ side all along).
 Continuous semantics (``continuous_semantics``, formulas with ``G``/``U``):
 the trace becomes ``w_0 m_0 w_1 m_1 … w_{T-1} m_{T-1}`` (length ``N = 2T``,
 loop start ``2l``), where ``m_k`` is what holds on the open step ``k → k+1``
-(positive atom: ``z_k ∧ z_{k+1}``, negative: ``z_k ∨ z_{k+1}``, no new
-binaries).  So ``¬a U b`` cannot be met by jumping over ``a`` between two
+(positive atom: ``z_k ∧ z_{k+1}``; negative: ``z_k``, as an outside knot keeps
+the step outside until ``t_{k+1}``; no new binaries).  Regions are closed (see
+:mod:`.geometry`): a knot on a face two regions share is in both, so
+``G (first_floor | second_floor)`` or ``first_floor U green_room`` cross the
+floor at a knot on ``z = 3``: steps ``{first_floor}``, knot ``{first_floor,
+second_floor, green_room}``, steps ``{second_floor, green_room}``.  So ``¬a U b`` cannot be met by jumping over ``a`` between two
 samples, and ``(¬b U a) U c`` must really keep its promise on the way from
 ``a`` to ``c``.  Without ``X`` (stutter-invariant LTL), the densely sampled
 path then satisfies φ whenever the encoding does, except for paths that cross
@@ -189,7 +193,8 @@ class _Builder(RegionConstraints):
         """Knot values ``z (T,)`` → trace values: ``z`` itself, or with continuous semantics the
         interleaving ``z_0, m_0, z_1, m_1, …`` where ``m_k`` is the value on the open step
         ``k → k+1``: ``z_k ∧ z_{k+1}`` for positive atoms (inside all along only when both
-        knots are, by the segment constraints), ``z_k ∨ z_{k+1}`` for negative ones."""
+        knots are, by the segment constraints), ``z_k`` for negative ones (outside until
+        ``t_{k+1}`` once knot k is; ``z_k ∨ z_{k+1}`` without segment constraints)."""
         if self.N == self.T:
             return z
         if isinstance(z, ca.DM):
@@ -197,6 +202,8 @@ class _Builder(RegionConstraints):
         zn = self.shift(z, self.sel(z))
         if signs == {1}:
             m = self.and2(z, zn, self.opti.variable(self.T))
+        elif signs == {-1} and self.c.segment_constraints:
+            m = z  # outside at knot k ⇒ outside on [t_k, t_{k+1}) (geometry's segment rule)
         elif signs == {-1}:
             m = self.or2(z, zn, self.opti.variable(self.T))
         else:
@@ -280,7 +287,7 @@ def build(formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarray, ho
     if effort_cut and hover and not np.any(x0[6:]):  # a valid cut on the objective (see .bounds)
         from .bounds import effort_lower_bound
 
-        lb = effort_lower_bound(formula, world, x0[:3], b.T, cfg.dt, cfg.margin)
+        lb = effort_lower_bound(formula, world, x0[:3], b.T, cfg.dt)
         if lb > 0:
             b.opti.subject_to(b.objective >= lb * (1 - 1e-6))
     root = b.enc(formula)

@@ -1,14 +1,23 @@
 """AP and obstacle constraints of the MILP: H-polytope membership with big-M.
 
+Boundary convention (the one the verifier and the pre-checks use too): regions
+are **closed**, so a point on a face shared by two regions is in both, and a
+flight through that face leaves one region and enters the other at that
+instant.  "Outside" is robust: only ``ε`` (``margin``) away from the region
+counts, so solver round-off can never turn an outside knot into an inside one.
+
 For a region ``{p | A p ≤ b}`` and the map box ``[lo, hi]``, face ``j`` ranges
 over ``a_j·p ∈ [bot_j, top_j]`` on the map, which gives the big-Ms (no magic
 constants)::
 
-    inside  (z_k = 1 ⇒):  A p_k ≤ b − ε + (top − b + ε)(1 − z_k)
+    inside  (z_k = 1 ⇒):  A p_k ≤ b + (top − b)(1 − z_k)
     outside (z_k = 0 ⇒):  Σ_j f_jk ≥ 1 − z_k,  a_j·p_k ≥ b_j + ε − (b_j + ε − bot_j)(1 − f_jk)
 
 only for faces with ``top_j ≥ b_j + ε`` (others cannot separate inside the
-map).  Segment constraints (``segment_constraints``): when ``z_k = z_{k+1} =
+map).  A knot may therefore sit on a shared face with both regions' ``z = 1``:
+that is how a path crosses from one region into an adjacent one, whose steps
+are then each inside one closed region (the continuous-semantics step letter
+of :mod:`.encoding`).  Segment constraints (``segment_constraints``): when ``z_k = z_{k+1} =
 1`` the Bézier mid point ``P1_k = p_k + dt/2·v_k`` is inside too; when both
 are 0, the face chosen at ``k`` also separates ``P1_k`` and ``p_{k+1}``.  As the
 step's path lies in the hull of ``p_k, P1_k, p_{k+1}`` (see :mod:`.dynamics`),
@@ -38,7 +47,7 @@ class RegionConstraints:
         o, T, eps = self.opti, self.T, self.eps
         top, bot = self.faces(r)
         pos, neg = 1 in signs, -1 in signs
-        inside_possible = bool(np.all(bot <= r.b - eps))
+        inside_possible = bool(np.all(bot <= r.b))  # closed: touching the map counts
         rows = np.flatnonzero(top >= r.b + eps)  # faces that can separate within the map
         if not inside_possible:
             return ca.DM.zeros(T)
@@ -61,8 +70,8 @@ class RegionConstraints:
         zn = self.shift(z, self.sel(z))
         seg = self.c.segment_constraints
         if pos:
-            m = ca.DM(np.maximum(top - (r.b - eps), 0.0))
-            bb = ca.repmat(ca.DM(r.b - eps), 1, T)
+            m = ca.DM(np.maximum(top - r.b, 0.0))
+            bb = ca.repmat(ca.DM(r.b), 1, T)
             o.subject_to(ca.vec(ca.mtimes(ca.DM(r.A), self.P)) <= ca.vec(bb + ca.mtimes(m, (1 - z).T)))
             if seg:
                 o.subject_to(ca.vec(ca.mtimes(ca.DM(r.A), self.P1)) <= ca.vec(bb + ca.mtimes(m, (2 - z - zn).T)))

@@ -75,7 +75,7 @@ class Planner:
         problem = self._start_problem(x0, cfg)
         if problem:
             return result(PlanStatus.ERROR, problem)
-        reason = unsatisfiable_reason(formula, self.world, x0[POS], cfg.margin)
+        reason = unsatisfiable_reason(formula, self.world, x0[POS])
         if reason:
             return result(PlanStatus.INFEASIBLE, reason)
         from .solve import Outcome
@@ -109,7 +109,7 @@ class Planner:
         loop_kind = "hover at the end" if hover else "loop chosen by the solver"
         if out.outcome is Outcome.INFEASIBLE:
             return result(PlanStatus.INFEASIBLE, f"no trajectory of {cfg.horizon} steps x {cfg.dt:g} s satisfies it "
-                          f"robustly (regions count {cfg.margin:g} m inside/outside) within the speed and "
+                          f"(regions closed, outside counting {cfg.margin:g} m away) within the speed and "
                           f"acceleration limits ({cfg.solver} proved the MILP infeasible){note}", **sizes)
         if out.outcome is Outcome.TIMEOUT:
             return result(PlanStatus.TIMEOUT, f"no plan found within the time limit of {cfg.time_limit:g} s{note}",
@@ -165,7 +165,7 @@ class Planner:
         if hover and not np.any(x0[6:]):
             from .bounds import effort_lower_bound
 
-            lb = effort_lower_bound(formula, self.world, x0[:3], cfg.horizon, cfg.dt, cfg.margin)
+            lb = effort_lower_bound(formula, self.world, x0[:3], cfg.horizon, cfg.dt)
         if lb > 0 and objective <= lb * (1 + cfg.mip_gap):
             return PlanStatus.OPTIMAL, (f"coarse-to-fine schedule; within {100 * (objective / lb - 1):.0f}% of a "
                                         f"proven lower bound, inside the {cfg.mip_gap:g} MIP gap")

@@ -9,10 +9,11 @@
 2. **Realizability and connectivity.**  For top-level conjuncts ``G β`` (β propositional) the
    invariant ``I = ∧β``, and for each propositional target ``χ`` that a
    top-level ``F`` needs (``F χ``, or the propositional conjuncts of ``F(χ ∧ …)``,
-   recursively; also ``b`` of a top-level ``a U b``), some point of the map must satisfy ``χ ∧ I`` with margin.  With
-   axis-aligned boxes this is exact: every valuation a point can have (ε away
-   from all faces) is the valuation of the centre of some cell of the grid
-   spanned by all box coordinates, so only those centres are tested.  The
+   recursively; also ``b`` of a top-level ``a U b``), some point of the map must satisfy ``χ ∧ I``
+   (regions closed, as everywhere: a point on a shared face is in both).  With
+   axis-aligned boxes this is exact: every valuation a point can have is the
+   valuation of one cell of the complex spanned by all box coordinates (open
+   boxes, faces, edges, corners; see :class:`CellGraph`), so one sample per cell is tested.  The
    target must also be reachable from the start through ``I``-cells, and for a
    top-level ``a U b`` (propositional) some ``b`` cell must touch the
    connected set of ``a``-cells holding the start: a continuous path cannot
@@ -30,7 +31,7 @@ import numpy as np
 from ..ltl.ast import TRUE, FALSE, Atom, Binary, Constant, Formula, Unary, And, Or, atoms, children
 from ..ltl.grammar import Op
 from ..ltl.trace import evaluate
-from .world import World
+from .world import BOUNDARY_TOL, World
 
 
 def _and(a: Formula, b: Formula) -> Formula:
@@ -108,12 +109,17 @@ def _conj(fs: list[Formula]) -> Formula:
 
 
 class CellGraph:
-    """The grid of cells cut by all box coordinates (boxes only), for the regions ``names``.
+    """The cell complex cut by all box coordinates (boxes only), for the regions ``names``.
 
-    Inside a cell no box face is crossed, so its centre's valuation is the
-    valuation of the whole open cell.  Cells touching (26-neighbourhood, so a
-    path through an edge or a corner is never missed) are linked; obstacle cells
-    are removed.  Used only to *prove* unsatisfiability, so it errs permissive.
+    Regions are closed (see :mod:`.geometry`), so the complex has the open boxes
+    between the cuts *and* their faces, edges and corners: along each axis the
+    sample coordinates are ``c_0, m_0, c_1, m_1, …, c_n`` (cuts ``c``, mid points
+    ``m``), and the valuation at each sample is the valuation of its whole cell.
+    So a point on the face ``z = 3`` between two floors is in both, as for the
+    verifier.  Cells next to each other in this refined grid (26-neighbourhood,
+    so a path through an edge or a corner is never missed) touch; cells in an
+    obstacle's interior are removed.  Used only to *prove* unsatisfiability, so
+    it errs permissive.
     """
 
     def __init__(self, world: World, names) -> None:
@@ -123,17 +129,20 @@ class CellGraph:
         if not self.ok:
             return
         boxes = [r.box for r in regions]
-        self.cuts = []
+        self.cuts, axes = [], []
         for i in range(3):
             c = {world.lower[i], world.upper[i]}
             c |= {float(np.clip(b[j][i], world.lower[i], world.upper[i])) for b in boxes for j in (0, 1)}
-            self.cuts.append(np.array(sorted(c)))
-        mids = [0.5 * (c[1:] + c[:-1]) for c in self.cuts]
-        self.shape = tuple(len(m) for m in mids)
-        pts = np.stack(np.meshgrid(*mids, indexing="ij"), axis=-1).reshape(-1, 3)
+            c = np.array(sorted(c))
+            self.cuts.append(c)
+            ax = np.empty(2 * len(c) - 1)
+            ax[0::2], ax[1::2] = c, 0.5 * (c[1:] + c[:-1])
+            axes.append(ax)
+        self.shape = tuple(len(a) for a in axes)
+        pts = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
         free = np.ones(len(pts), bool)
         for o in world.obstacles:
-            free &= ~o.contains(pts)
+            free &= ~o.contains(pts, -BOUNDARY_TOL)  # an obstacle's surface may be touched
         self.free = free.reshape(self.shape)
         sub = World(world.name, world.lower, world.upper, {n: world.regions[n] for n in self.names})
         self.vals = sub.valuations(pts)
@@ -144,8 +153,14 @@ class CellGraph:
         return np.array(out, bool).reshape(self.shape) & self.free
 
     def start_cells(self, p: np.ndarray) -> np.ndarray:
+        """The cells whose closure holds ``p`` (a cut within tolerance, or an open interval)."""
         m = np.zeros(self.shape, bool)
-        idx = [np.flatnonzero((c[:-1] <= p[i] + 1e-9) & (c[1:] >= p[i] - 1e-9)) for i, c in enumerate(self.cuts)]
+        tol = BOUNDARY_TOL
+        idx = []
+        for i, c in enumerate(self.cuts):
+            on_cut = 2 * np.flatnonzero(np.abs(c - p[i]) <= tol)
+            between = 2 * np.flatnonzero((c[:-1] <= p[i] + tol) & (c[1:] >= p[i] - tol)) + 1
+            idx.append(np.concatenate([on_cut, between]))
         for ijk in product(*idx):
             m[ijk] = True
         return m
@@ -166,7 +181,7 @@ class CellGraph:
         return bool(np.any(binary_dilation(comp, structure=conn) & goal))
 
 
-def unsatisfiable_reason(formula: Formula, world: World, start_pos: np.ndarray, margin: float) -> Optional[str]:
+def unsatisfiable_reason(formula: Formula, world: World, start_pos: np.ndarray) -> Optional[str]:
     """A human-readable proof of unsatisfiability, or None when none was found."""
     w0 = world.valuation(start_pos)
     if progress(formula, w0) == FALSE:

@@ -40,7 +40,7 @@ from ..ltl.ast import Formula, Unary, subformulas
 from ..ltl.grammar import Op
 from .config import PlannerConfig
 from .results import PlanResult
-from .world import World
+from .world import BOUNDARY_TOL, World
 
 if TYPE_CHECKING:
     from .encoding import Model
@@ -84,7 +84,7 @@ def restrict_to_schedule(model: "Model", coarse: PlanResult, world: World, cfg: 
     for name, z in (model.knot_atoms or {}).items():
         if isinstance(z, ca.DM) or not z.is_symbolic():  # constant, or 1 - Σ faces (restricted below)
             continue
-        allow = _windows(world.regions[name].contains(P)[:, None], T, rho, width)[0]
+        allow = _windows(world.regions[name].contains(P, BOUNDARY_TOL)[:, None], T, rho, width)[0]
         o.subject_to(z <= ca.DM(allow))
     for name, (rows, fb) in (model.knot_faces or {}).items():
         r = world.regions[name]

@@ -24,6 +24,11 @@ import numpy as np
 
 _BOX_A = np.vstack([np.eye(3), -np.eye(3)])
 
+# Regions are closed sets: a point on a face belongs to the region (so a point on a face
+# two regions share is in both).  Points this close [m] to a region count as on its face,
+# so the solver's round-off (≤ 1e-7 relative) never drops a knot that sits on a face.
+BOUNDARY_TOL = 1e-5
+
 
 @dataclass(frozen=True, eq=False)
 class Region:
@@ -114,11 +119,11 @@ class World:
         p = np.asarray(point, float)
         return bool(np.all(p >= self.lower - tol) and np.all(p <= self.upper + tol))
 
-    def valuation(self, point, tol: float = 0.0) -> frozenset:
-        """Names of the regions holding ``point (3,)`` (closed polytopes)."""
+    def valuation(self, point, tol: float = BOUNDARY_TOL) -> frozenset:
+        """Names of the regions holding ``point (3,)`` (closed polytopes, see ``BOUNDARY_TOL``)."""
         return frozenset(n for n, r in self.regions.items() if r.contains(point, tol))
 
-    def valuations(self, points, tol: float = 0.0) -> list[frozenset]:
+    def valuations(self, points, tol: float = BOUNDARY_TOL) -> list[frozenset]:
         """AP valuation of every row of ``points (N, 3)``."""
         pts = np.asarray(points, float).reshape(-1, 3)
         member = {n: r.contains(pts, tol) for n, r in self.regions.items()}

@@ -49,5 +49,5 @@ def test_bound_below_the_true_optimum(text):
     x0 = start_state(w.start)
     out = solve(build(f, w, cfg, x0, hover=True, effort_cut=False), cfg, 30.0)
     assert out.outcome is Outcome.OPTIMAL
-    lb = effort_lower_bound(f, w, w.start, cfg.horizon, cfg.dt, cfg.margin)
+    lb = effort_lower_bound(f, w, w.start, cfg.horizon, cfg.dt)
     assert 0 < lb <= out.objective + 1e-6
