@@ -2,6 +2,7 @@
 
 Entities::
 
+    world                     ViewCoordinates, right-handed Z-up (static)
     world/regions/<ap>        Boxes3D, labelled, coloured (static)
     world/obstacles/<name>    Boxes3D (static)
     world/start               Points3D (static)
@@ -52,6 +53,26 @@ def _quat_xyzw(roll: float, pitch: float, yaw: float) -> list[float]:
             cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy]
 
 
+def log_world(rec: rr.RecordingStream, w: Any) -> None:
+    """Static entities: Z-up view coordinates, regions, obstacles, start, bounds, the drone's body."""
+    rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+    for name, region in w.regions.items():
+        lo, hi = region.box
+        rec.log(f"world/regions/{name}", rr.Boxes3D(mins=[lo], sizes=[hi - lo], labels=[name],
+                                                    colors=[region.color or (128, 128, 128)],
+                                                    show_labels=True), static=True)
+    for o in w.obstacles:
+        lo, hi = o.box
+        rec.log(f"world/obstacles/{o.name}", rr.Boxes3D(mins=[lo], sizes=[hi - lo], labels=[o.name],
+                                                        colors=[(60, 60, 60)], fill_mode="solid"), static=True)
+    rec.log("world/start", rr.Points3D([w.start], radii=0.12, colors=[(255, 255, 255)], labels=["start"]),
+            static=True)
+    lo, hi = w.bounds
+    rec.log("world/bounds", rr.Boxes3D(mins=[lo], sizes=[hi - lo], colors=[(90, 90, 90)]), static=True)
+    rec.log("world/drone/body", rr.Boxes3D(half_sizes=[[0.3, 0.3, 0.08]], colors=[(250, 250, 250)],
+                                           fill_mode="solid"), static=True)
+
+
 def _status_of(result: Any) -> str:
     return str(getattr(getattr(result, "status", None), "value", getattr(result, "status", "none")))
 
@@ -86,23 +107,7 @@ class PlanRecording:
         self._log_world()
 
     def _log_world(self) -> None:
-        rec, w = self.rec, self.world
-        for name, region in w.regions.items():
-            lo, hi = region.box
-            rec.log(f"world/regions/{name}", rr.Boxes3D(mins=[lo], sizes=[hi - lo], labels=[name],
-                                                        colors=[region.color or (128, 128, 128)],
-                                                        show_labels=True), static=True)
-        for o in w.obstacles:
-            lo, hi = o.box
-            rec.log(f"world/obstacles/{o.name}", rr.Boxes3D(mins=[lo], sizes=[hi - lo], labels=[o.name],
-                                                            colors=[(60, 60, 60)], fill_mode="solid"),
-                    static=True)
-        rec.log("world/start", rr.Points3D([w.start], radii=0.12, colors=[(255, 255, 255)], labels=["start"]),
-                static=True)
-        lo, hi = w.bounds
-        rec.log("world/bounds", rr.Boxes3D(mins=[lo], sizes=[hi - lo], colors=[(90, 90, 90)]), static=True)
-        rec.log("world/drone/body", rr.Boxes3D(half_sizes=[[0.3, 0.3, 0.08]], colors=[(250, 250, 250)],
-                                               fill_mode="solid"), static=True)
+        log_world(self.rec, self.world)
 
     def add_plan(self, command: str, ltl: str, result: Any, *, confidence: Optional[float] = None,
                  translation_status: str = "ok") -> None:

@@ -1,0 +1,180 @@
+"""Runtime monitor: is the formula satisfied, violated or still pending on the flown trace?
+
+The executed trace is the sequence of AP valuations of the drone's positions.  Three
+verdicts, all computed by the LTL core's trace evaluator (:mod:`nl2ltl_ros.ltl.trace`):
+
+* before the plan's end, a prefix ``w`` gets a verdict only when every continuation agrees.
+  The formula is put in negation normal form, where it is monotone in its literals, and
+  evaluated on ``w`` followed by a marker state ``end`` repeated forever (a lasso).  In the
+  *pessimistic* copy every literal is false at ``end``; in the *optimistic* copy every literal
+  is true there.  Any real continuation lies between the two, so pessimistic true means
+  ``satisfied`` for every continuation and optimistic false means ``violated``; otherwise
+  ``pending``.  (``F a`` is satisfied once ``a`` was seen; ``G a`` is violated once left.)
+* from the plan's end on the drone holds its last pose, so the executed infinite trace is
+  the lasso that repeats the last valuation: its exact truth is the final verdict.
+
+Positions between two odometry samples are filled in by cubic Hermite interpolation (the
+samples carry velocities), so a region crossed between samples is not missed.  For formulas
+without ``X`` (stutter-invariant) repeated valuations are merged, which keeps the trace as
+short as the number of region changes; ``X`` would count samples, so those formulas keep
+every (interpolated) sample.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+from typing import Collection, Optional
+
+import numpy as np
+
+from ..ltl import LTLSyntaxError, from_spot, parse_infix
+from ..ltl.ast import Atom, Binary, Constant, Formula, Unary, atoms, subformulas
+from ..ltl.grammar import Op
+from ..ltl.trace import evaluate
+
+END = "__end__"  # the marker atom of the continuation state; not a valid AP name in any domain
+
+
+class Verdict(str, enum.Enum):
+    SATISFIED = "satisfied"
+    VIOLATED = "violated"
+    PENDING = "pending"
+
+
+@dataclass(frozen=True)
+class MonitorState:
+    verdict: Verdict
+    final: bool  # the verdict no longer changes for this plan
+    reason: str
+    samples: int
+    time: float  # stamp of the last sample judged [s]
+
+
+def parse_formula(text: str, known_atoms: Collection[str] = ()) -> Formula:
+    """A formula in Spot syntax (``F(a & Fb)``, what plan_status carries) or our infix."""
+    try:
+        import spot
+
+        return from_spot(spot.formula(text))
+    except Exception:  # noqa: BLE001 - Spot's SyntaxError: ours gives a positioned message
+        return parse_infix(text, known_atoms=known_atoms or None)
+
+
+def nnf(f: Formula, negate: bool = False) -> Formula:
+    """Negation normal form over ∧, ∨, X, F, G, U; ``¬(a U b)`` becomes ``G ¬b ∨ (¬b U (¬a ∧ ¬b))``."""
+    if isinstance(f, Constant):
+        return Constant(f.value != negate)
+    if isinstance(f, Atom):
+        return Unary(Op.NOT, f) if negate else f
+    if isinstance(f, Unary):
+        if f.op is Op.NOT:
+            return nnf(f.operand, not negate)
+        dual = {Op.FINALLY: Op.GLOBALLY, Op.GLOBALLY: Op.FINALLY, Op.NEXT: Op.NEXT}
+        return Unary(dual[f.op] if negate else f.op, nnf(f.operand, negate))
+    if isinstance(f, Binary):
+        if f.op is Op.IMPLIES:
+            return nnf(Binary(Op.OR, Unary(Op.NOT, f.left), f.right), negate)
+        if f.op in (Op.AND, Op.OR):
+            op = {Op.AND: Op.OR, Op.OR: Op.AND}[f.op] if negate else f.op
+            return Binary(op, nnf(f.left, negate), nnf(f.right, negate))
+        if f.op is Op.UNTIL:
+            if not negate:
+                return Binary(Op.UNTIL, nnf(f.left), nnf(f.right))
+            na, nb = nnf(f.left, True), nnf(f.right, True)  # ¬(a U b) = (¬a) R (¬b), as G and U
+            return Binary(Op.OR, Unary(Op.GLOBALLY, nb), Binary(Op.UNTIL, nb, Binary(Op.AND, na, nb)))
+    raise TypeError(f"not a formula: {f!r}")
+
+
+def _at_end(f: Formula, optimistic: bool) -> Formula:
+    """Every literal of NNF ``f`` forced true (optimistic) or false (pessimistic) in the ``end`` state."""
+    end = Atom(END)
+    if isinstance(f, Atom) or (isinstance(f, Unary) and f.op is Op.NOT):
+        return Binary(Op.OR, f, end) if optimistic else Binary(Op.AND, f, Unary(Op.NOT, end))
+    if isinstance(f, Unary):
+        return Unary(f.op, _at_end(f.operand, optimistic))
+    if isinstance(f, Binary):
+        return Binary(f.op, _at_end(f.left, optimistic), _at_end(f.right, optimistic))
+    return f
+
+
+def hermite(p0, v0, p1, v1, dt: float, n: int) -> np.ndarray:
+    """``n`` points at ``j·dt/n``, ``j = 1..n``, of the cubic through ``(p0, v0)`` and ``(p1, v1)``."""
+    s = (np.arange(1, n + 1) / n)[:, None]
+    h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
+    return h00 * p0 + h10 * dt * v0 + h01 * p1 + h11 * dt * v1
+
+
+class TraceMonitor:
+    """``TraceMonitor(formula, world, start_time=t0, end_time=t1)``; ``add(t, state)`` per sample."""
+
+    def __init__(self, formula: Formula, world, *, start_time: float, end_time: float, substeps: int = 10) -> None:
+        unknown = sorted(atoms(formula) - set(world.regions))
+        if unknown:
+            raise ValueError(f"unknown atomic proposition(s) {', '.join(unknown)}")
+        if END in atoms(formula):
+            raise ValueError(f"{END} is reserved")
+        self.formula, self.world = formula, world
+        self.start_time, self.end_time = float(start_time), float(end_time)
+        self.substeps = max(int(substeps), 1)
+        self.stutter_free = not any(isinstance(g, Unary) and g.op is Op.NEXT for g in subformulas(formula))
+        n = nnf(formula)
+        self._optimistic, self._pessimistic = _at_end(n, True), _at_end(n, False)
+        self.trace: list[frozenset] = []
+        self.samples = 0
+        self._last: Optional[tuple[float, np.ndarray]] = None
+        self._state = MonitorState(Verdict.PENDING, False, "no sample yet", 0, self.start_time)
+
+    @property
+    def state(self) -> MonitorState:
+        return self._state
+
+    def add(self, t: float, state) -> bool:
+        """Judge one sample (12D state, or a position) at stamp ``t``; True when the verdict changed."""
+        if self._state.final or t < self.start_time:
+            return False
+        x = np.asarray(state, float).reshape(-1)
+        p, v = x[:3], (x[6:9] if x.size >= 9 else np.zeros(3))
+        if self._last is None:
+            points = p[None, :]
+        elif t <= self._last[0]:
+            return False  # an old or repeated sample
+        else:
+            t_prev, x_prev = self._last
+            points = hermite(x_prev[:3], x_prev[3:], p, v, t - t_prev, self.substeps)
+        self._last = (float(t), np.concatenate([p, v]))
+        self.samples += 1
+        grew = self._extend(self.world.valuations(points))
+        done = t >= self.end_time
+        if not grew and not done and self._state.samples:
+            self._state = MonitorState(self._state.verdict, False, self._state.reason, self.samples, float(t))
+            return False
+        old = self._state.verdict
+        self._state = self._judge(float(t), done)
+        return self._state.verdict is not old or self._state.final
+
+    def _extend(self, vals: list[frozenset]) -> bool:
+        grew = False
+        for val in vals:
+            if self.stutter_free and self.trace and self.trace[-1] == val:
+                continue
+            self.trace.append(val)
+            grew = True
+        return grew
+
+    def _judge(self, t: float, done: bool) -> MonitorState:
+        n = len(self.trace)
+        if done:  # the drone holds: the trace is the lasso on its last valuation
+            ok = evaluate(self.formula, self.trace, loop_start=n - 1)
+            where = ", ".join(sorted(self.trace[-1])) or "no region"
+            return MonitorState(Verdict.SATISFIED if ok else Verdict.VIOLATED, True,
+                                f"flight over, holding in {where}: the executed trace "
+                                f"{'satisfies' if ok else 'violates'} the formula", self.samples, t)
+        ext = list(self.trace) + [frozenset({END})]
+        if evaluate(self._pessimistic, ext, loop_start=n):
+            return MonitorState(Verdict.SATISFIED, True, "satisfied by the trace so far, whatever follows",
+                                self.samples, t)
+        if not evaluate(self._optimistic, ext, loop_start=n):
+            return MonitorState(Verdict.VIOLATED, True, "violated by the trace so far, whatever follows",
+                                self.samples, t)
+        return MonitorState(Verdict.PENDING, False, "in flight: the trace so far decides nothing yet", self.samples, t)

@@ -1,0 +1,217 @@
+"""monitor_node: judges the active plan's formula on the flown trajectory, publishes ``monitor``.
+
+Subscribes ``plan_status`` (the planner's answers) and ``odom``.  Each planned answer
+(optimal/feasible, with a Path) becomes the active plan: its formula is judged on the AP
+valuations of the odometry positions from the plan's first stamp on
+(:class:`nl2ltl_ros.flight.TraceMonitor`), and ``monitor`` (std_msgs/String, latched, JSON per
+``msg_schemas/monitor.schema.json``) carries ``pending`` first, then every change of verdict,
+ending with a final ``satisfied`` or ``violated``.  Odometry of the last ``history`` seconds is
+kept, so a status that arrives after its flight began is judged from the start.
+Parameters: :class:`nl2ltl_ros.flight.MonitorConfig`.
+
+:class:`MonitorWatcher` (for tests, the demo and ``bringup --sim``) collects verdicts by id;
+:func:`add_flight_nodes` adds a sim and a monitor to a running :class:`~.bringup.Session`.
+"""
+
+from __future__ import annotations
+
+import collections
+import json
+import sys
+import threading
+import time
+from typing import Optional, Sequence
+
+import numpy as np
+import rclpy
+from nav_msgs.msg import Odometry
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.node import Node
+from std_msgs.msg import String
+
+from ..flight import MonitorConfig, TraceMonitor, parse_formula
+from . import messages as m
+from .odom import OdomError, odom_reader_qos, odometry_to_state
+from .params import ConfigError
+from .qos import latched_qos, result_reader_qos
+from .sim_node import SimNode, declare_settings
+from .spin import spin_until_shutdown
+
+PLANNED = ("optimal", "feasible")
+
+
+def monitor_payload(active: dict, mon: TraceMonitor) -> dict:
+    s = mon.state
+    return {"id": active["id"], "formula": active["ltl"], "verdict": s.verdict.value, "time": s.time,
+            "final": s.final, "reason": s.reason, "samples": s.samples, "plan_start": mon.start_time,
+            "plan_end": mon.end_time, "command": active.get("command", "")}
+
+
+class MonitorNode(Node):
+    """``MonitorNode(*, context=None, parameter_overrides=None, cli_args=None)``."""
+
+    def __init__(self, *, node_name: str = "monitor_node", namespace: Optional[str] = None, context=None,
+                 parameter_overrides=None, cli_args=None) -> None:
+        super().__init__(node_name, namespace=namespace, context=context, cli_args=cli_args,
+                         parameter_overrides=parameter_overrides or [])
+        self.settings: MonitorConfig = declare_settings(self, MonitorConfig)
+        from ..planning import load_world
+
+        self.world = load_world(self.settings.world)
+        self._history: collections.deque = collections.deque()  # (stamp, state)
+        self._active: Optional[dict] = None
+        self._monitor: Optional[TraceMonitor] = None
+        self.published: list[dict] = []
+        self.live = None
+        if self.settings.rerun != "off":
+            from ..viz import open_live
+
+            self.live = open_live(self.settings.rerun)
+        group = MutuallyExclusiveCallbackGroup()  # one at a time: no locks around the trace
+        self._pub = self.create_publisher(String, "monitor", latched_qos())
+        self.create_subscription(String, "plan_status", self._on_status, result_reader_qos(), callback_group=group)
+        self.create_subscription(Odometry, "odom", self._on_odom, odom_reader_qos(), callback_group=group)
+        self.get_logger().info(f"monitoring plans in world {self.world.name} on 'odom'; verdicts on 'monitor'")
+
+    def _on_status(self, msg: String) -> None:
+        try:
+            st = json.loads(msg.data)
+        except json.JSONDecodeError:
+            return
+        if not isinstance(st, dict) or st.get("status") not in PLANNED or st.get("path_stamp") is None:
+            return  # nothing new is flown; the active plan stays active
+        if self._active is not None and st.get("id") == self._active["id"]:
+            return  # a resent answer
+        try:
+            formula = parse_formula(st["ltl"], self.world.regions)
+            t0 = float(st["path_stamp"])
+            mon = TraceMonitor(formula, self.world, start_time=t0, end_time=t0 + int(st["horizon"]) * float(st["dt"]),
+                               substeps=self.settings.substeps)
+        except Exception as e:  # noqa: BLE001 - a formula we cannot judge must not stop the node
+            self.get_logger().error(f"{st.get('id')}: cannot monitor {st.get('ltl')!r}: {e}")
+            return
+        self._active, self._monitor = st, mon
+        for stamp, state in list(self._history):
+            mon.add(stamp, state)
+        self._publish()
+
+    def _on_odom(self, msg: Odometry) -> None:
+        try:
+            state, stamp = odometry_to_state(msg, self.settings.frame_id)
+        except OdomError as e:
+            self.get_logger().warning(f"ignoring odom: {e}", throttle_duration_sec=5.0)
+            return
+        if not np.all(np.isfinite(state)):
+            return
+        self._history.append((stamp, state))
+        while self._history and self._history[0][0] < stamp - self.settings.history:
+            self._history.popleft()
+        if self._monitor is not None and self._monitor.add(stamp, state):
+            self._publish()
+
+    def _publish(self) -> None:
+        payload = monitor_payload(self._active, self._monitor)
+        try:
+            data = m.dump(payload, "monitor")
+        except m.PayloadError as e:
+            self.get_logger().error(f"invalid monitor payload: {e.reason}")
+            return
+        self._pub.publish(String(data=data))
+        self.published.append(payload)
+        if self.live is not None:
+            self.live.log_monitor(payload)
+        if payload["final"]:
+            log = self.get_logger().info if payload["verdict"] == "satisfied" else self.get_logger().warning
+            log(f"{payload['id']}: {payload['verdict']}: {payload['reason']}")
+            self._monitor = None  # judged; keep the verdict, stop watching
+
+    def destroy_node(self) -> None:
+        if self.live is not None:
+            self.live.close()
+            self.live = None
+        super().destroy_node()
+
+
+class MonitorWatcher(Node):
+    """Collects ``monitor`` verdicts by id and the latest ``odom`` state (some executor spins it)."""
+
+    def __init__(self, *, node_name: str = "monitor_watcher", context=None) -> None:
+        super().__init__(node_name, context=context)
+        self._cv = threading.Condition()
+        self.verdicts: dict[str, list[dict]] = collections.defaultdict(list)
+        self.odom_state: Optional[np.ndarray] = None
+        self.odom_count = 0
+        self.create_subscription(String, "monitor", self._on_monitor, result_reader_qos())
+        self.create_subscription(Odometry, "odom", self._on_odom, odom_reader_qos())
+
+    def _on_monitor(self, msg: String) -> None:
+        payload = json.loads(msg.data)
+        with self._cv:
+            self.verdicts[payload["id"]].append(payload)
+            self._cv.notify_all()
+
+    def _on_odom(self, msg: Odometry) -> None:
+        try:
+            state, _ = odometry_to_state(msg)
+        except OdomError:
+            return
+        with self._cv:
+            self.odom_state, self.odom_count = state, self.odom_count + 1
+            self._cv.notify_all()
+
+    def wait_final(self, ident: str, timeout: float) -> Optional[dict]:
+        """The final verdict for plan ``ident``, or the latest one by ``timeout`` (None if none came)."""
+        end = time.monotonic() + timeout
+        with self._cv:
+            while not (self.verdicts.get(ident) and self.verdicts[ident][-1]["final"]):
+                left = end - time.monotonic()
+                if left <= 0:
+                    break
+                self._cv.wait(min(left, 0.1))
+            got = self.verdicts.get(ident)
+            return got[-1] if got else None
+
+    def wait_odom(self, timeout: float, count: int = 1) -> bool:
+        end = time.monotonic() + timeout
+        with self._cv:
+            while self.odom_count < count and time.monotonic() < end:
+                self._cv.wait(0.05)
+            return self.odom_count >= count
+
+
+def add_flight_nodes(session, *, sim_params: Sequence[str] = (), monitor_params: Sequence[str] = (),
+                     sim_overrides: Sequence = (), monitor_overrides: Sequence = (),
+                     watcher: bool = True) -> Optional[MonitorWatcher]:
+    """Add sim_node and monitor_node (and a :class:`MonitorWatcher`) to a started Session.
+
+    ``*_params``: ``--ros-args`` arguments (e.g. a params file); ``*_overrides``: Parameters.
+    The session destroys them on close."""
+    made: list = [SimNode(context=session.context, cli_args=list(sim_params), parameter_overrides=list(sim_overrides)),
+                  MonitorNode(context=session.context, cli_args=list(monitor_params),
+                              parameter_overrides=list(monitor_overrides))]
+    w = MonitorWatcher(context=session.context) if watcher else None
+    if w is not None:
+        made.append(w)
+    session.sim_node, session.monitor_node = made[0], made[1]
+    for n in made:
+        session.nodes.append(n)
+        session.executor.add_node(n)
+    return w
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    try:
+        try:
+            node = MonitorNode()
+        except (ConfigError, FileNotFoundError, ValueError) as e:
+            print(f"monitor_node: cannot start: {e}", file=sys.stderr)
+            return 1
+        return spin_until_shutdown(node, num_threads=1)
+    finally:
+        if rclpy.ok():
+            rclpy.shutdown()
+
+
+if __name__ == "__main__":
+    sys.exit(main())

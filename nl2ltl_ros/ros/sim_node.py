@@ -1,0 +1,133 @@
+"""sim_node: a simulated drone that flies the planner's ``plan`` and publishes ``odom``.
+
+Subscribes ``plan`` (nav_msgs/Path; only Paths published while it runs): the latest Path is
+followed by its time stamps, with the plan's own double-integrator motion between knots
+(:class:`nl2ltl_ros.flight.SimDrone`), and the drone holds the last pose at the end.
+Publishes ``odom`` (nav_msgs/Odometry, frame ``map``, child ``base_link``, twist in the body
+frame) at ``rate`` Hz, stamped with the node's clock.  A Path it cannot follow (another frame,
+fewer than two poses, stamps not increasing) is logged and ignored; the drone keeps flying.
+Parameters: :class:`nl2ltl_ros.flight.SimConfig` (rate, world, start, frame ids, rerun).
+"""
+
+from __future__ import annotations
+
+import sys
+from typing import Any, Optional
+
+import numpy as np
+import rclpy
+from nav_msgs.msg import Odometry, Path
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from ..config_meta import fields_meta
+from ..flight import SimConfig, SimDrone, TrajectoryError
+from ..flight.frames import rpy_from_quaternion
+from .convert import from_time
+from .odom import odom_qos, state_to_odometry
+from .params import ConfigError, ParamSpec, declare_config
+from .spin import spin_until_shutdown
+
+
+def declare_settings(node: Node, cls: type) -> Any:
+    """Declare one ROS parameter per field of ``cls`` from its metadata; the filled config."""
+    specs = {name: ParamSpec(m.help, m.min, m.max, m.choices, m.read_only, m.none_as)
+             for name, m in fields_meta(cls).items()}
+    return declare_config(node, cls, specs)
+
+
+def path_knots(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    """``(stamps (N,), configs (N, 6))`` of a Path: positions and roll/pitch/yaw."""
+    times = np.array([from_time(p.header.stamp) for p in path.poses], float)
+    q = np.zeros((len(path.poses), 6))
+    for k, p in enumerate(path.poses):
+        o = p.pose.orientation
+        q[k, :3] = (p.pose.position.x, p.pose.position.y, p.pose.position.z)
+        try:
+            q[k, 3:] = rpy_from_quaternion(o.x, o.y, o.z, o.w)
+        except ValueError:
+            q[k, 3:] = 0.0  # an unset orientation (all zeros) reads as level
+    return times, q
+
+
+def plan_reader_qos() -> QoSProfile:
+    """Reliable and volatile: a sim started late does not replay an old, already flown Path."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=4, reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)
+
+
+class SimNode(Node):
+    """``SimNode(*, context=None, parameter_overrides=None, cli_args=None)``."""
+
+    def __init__(self, *, node_name: str = "sim_node", namespace: Optional[str] = None, context=None,
+                 parameter_overrides=None, cli_args=None) -> None:
+        super().__init__(node_name, namespace=namespace, context=context, cli_args=cli_args,
+                         parameter_overrides=parameter_overrides or [])
+        self.settings: SimConfig = declare_settings(self, SimConfig)
+        from ..planning import load_world
+
+        self.world = load_world(self.settings.world)
+        self.drone = SimDrone(self.settings.start or self.world.start)
+        self.rejected = 0
+        self.live = None
+        if self.settings.rerun != "off":
+            from ..viz import open_live
+
+            self.live = open_live(self.settings.rerun)
+            self.live.log_world(self.world)
+        group = MutuallyExclusiveCallbackGroup()
+        self._pub = self.create_publisher(Odometry, "odom", odom_qos())
+        self.create_subscription(Path, "plan", self._on_path, plan_reader_qos(), callback_group=group)
+        self._timer = self.create_timer(1.0 / self.settings.rate, self._tick, callback_group=group)
+        self.get_logger().info(f"simulated drone at {np.round(self.drone.state(0.0)[:3], 2).tolist()}; "
+                               f"following 'plan', publishing 'odom' at {self.settings.rate:g} Hz")
+
+    def now(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def _on_path(self, path: Path) -> None:
+        try:
+            if path.header.frame_id and path.header.frame_id != self.settings.frame_id:
+                raise TrajectoryError(f"frame {path.header.frame_id!r}, expected {self.settings.frame_id!r}")
+            times, q = path_knots(path)
+            here = self.drone.state(times[0] if len(times) else self.now())[:3]
+            traj = self.drone.follow(times, q)
+        except (TrajectoryError, ValueError) as e:
+            self.rejected += 1
+            self.get_logger().warning(f"ignoring a Path: {e}")
+            return
+        jump = float(np.linalg.norm(traj.q[0, :3] - here))
+        note = f"; jumps {jump:.2f} m to its start (planned from elsewhere)" if jump > 0.05 else ""
+        self.get_logger().info(f"following a Path of {len(times)} knots, {traj.end_time - traj.start_time:.1f} s{note}")
+
+    def _tick(self) -> None:
+        t = self.now()
+        state = self.drone.state(t)
+        self._pub.publish(state_to_odometry(state, t, self.settings.frame_id, self.settings.child_frame_id))
+        if self.live is not None:
+            self.live.log_pose(t, state)
+
+    def destroy_node(self) -> None:
+        if self.live is not None:
+            self.live.close()
+            self.live = None
+        super().destroy_node()
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    try:
+        try:
+            node = SimNode()
+        except (ConfigError, FileNotFoundError, ValueError) as e:
+            print(f"sim_node: cannot start: {e}", file=sys.stderr)
+            return 1
+        return spin_until_shutdown(node, num_threads=1)
+    finally:
+        if rclpy.ok():
+            rclpy.shutdown()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
