@@ -85,7 +85,9 @@ def main() -> int:
     pover = {k: v for k, v in (("horizon", args.horizon), ("time_limit", args.time_limit)) if v is not None}
     import yaml
 
-    pdata = yaml.safe_load((config_dir() / "planner.yaml").read_text())
+    from nl2ltl_ros.config_meta import load_params_file
+
+    pdata = {"planner_node": {"ros__parameters": load_params_file(config_dir() / "planner.yaml", "planner_node")}}
     pdata["planner_node"]["ros__parameters"].update(pover)
     import tempfile
 

@@ -1,7 +1,7 @@
 # Planner settings (ROS 2 params file). Field names = nl2ltl_ros.planning.PlannerConfig.
 # start: omit for the world's default start, or give [x, y, z] / a full 12D state
 # (ROS 2 params files cannot hold an empty list).
-planner_node:
+/**:  # every planner_node, in any namespace (ROS 2 params-file wildcard)
   ros__parameters:
     world: drone
     horizon: 40

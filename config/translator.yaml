@@ -2,7 +2,7 @@
 #   translator_node --ros-args --params-file config/translator.yaml
 # Node fields: nl2ltl_ros.ros.translator_node.TranslatorNodeConfig;
 # model fields: nl2ltl_ros.translation.TranslatorConfig (same names, same defaults).
-translator_node:
+/**:  # every translator_node, in any namespace (ROS 2 params-file wildcard)
   ros__parameters:
     # Folder of a trained model; "" = the embedded drone model that `nl2ltl-ros demo`
     # trains into the user cache dir (~/.cache/nl2ltl_ros/models/drone-embedded).

@@ -58,3 +58,8 @@ def user_cache_dir() -> Path:
     from platformdirs import user_cache_dir as _ucd
 
     return Path(_ucd(PACKAGE))
+
+
+def default_model_dir(domain: str = "drone") -> Path:
+    """Where ``nl2ltl-ros demo`` trains the embedded model for ``domain`` (the nodes' default)."""
+    return user_cache_dir() / "models" / f"{domain}-embedded"

@@ -14,10 +14,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional
 
-from ..resources import user_cache_dir
+from ..resources import default_model_dir, user_cache_dir  # noqa: F401 - default_model_dir re-exported
 
 STAMP = "demo_model.json"
-DEFAULT_MAX_MINUTES = 9.0  # + synthesis, loading and planning: first run well under 15 minutes
+# No wall-clock budget by default: the model trains to ``train``'s own step budget (best
+# validation checkpoint, early stopping), so its quality does not depend on what else the
+# machine is doing.  ``--max-minutes`` still caps it for a caller who needs a deadline.
+DEFAULT_MAX_MINUTES: Optional[float] = None
 
 
 def torch_threads() -> Optional[int]:
@@ -43,8 +46,6 @@ def train_config(**kw):
     return TrainConfig(**kw)
 
 
-def default_model_dir(domain: str = "drone") -> Path:
-    return user_cache_dir() / "models" / f"{domain}-embedded"
 
 
 def is_ready(model_dir: Path) -> bool:
@@ -62,7 +63,7 @@ class ModelReport:
 
 
 def ensure_model(domain: str = "drone", model_dir: Optional[Path] = None, *,
-                 max_minutes: float = DEFAULT_MAX_MINUTES, max_steps: Optional[int] = None,
+                 max_minutes: Optional[float] = DEFAULT_MAX_MINUTES, max_steps: Optional[int] = None,
                  per_sentence: int = 10, force: bool = False, progress: bool = True,
                  log=print) -> ModelReport:
     """Return a ready model folder, synthesizing and training it first if needed."""
@@ -83,8 +84,9 @@ def ensure_model(domain: str = "drone", model_dir: Optional[Path] = None, *,
     write_jsonl(rows, data)
     t1 = time.perf_counter()
     log(f"      {len(rows)} sentences in {t1 - t0:.0f} s")
-    log(f"[2/2] training the embedded model (at most {max_minutes:g} min"
-        + (f", {max_steps} steps" if max_steps else "") + f") -> {model_dir}")
+    limits = ([f"at most {max_minutes:g} min"] if max_minutes else []) + ([f"{max_steps} steps"] if max_steps else [])
+    log("[2/2] training the embedded model (" + (", ".join(limits) or "until validation stops improving")
+        + f") -> {model_dir}")
     model_dir.mkdir(parents=True, exist_ok=True)
     (model_dir / STAMP).unlink(missing_ok=True)
     result = train(train_config(domain=domain, train_file=data, out_dir=model_dir, base_model="embedded",
@@ -94,6 +96,6 @@ def ensure_model(domain: str = "drone", model_dir: Optional[Path] = None, *,
     steps = getattr(result, "steps", None) or getattr(result, "global_step", None)
     (model_dir / STAMP).write_text(json.dumps({
         "domain": domain, "rows": len(rows), "max_minutes": max_minutes, "max_steps": max_steps,
-        "steps": steps, "train_seconds": round(t2 - t1, 1), "created": time.strftime("%Y-%m-%dT%H:%M:%S"),
+        "steps": steps, "best_step": result.manifest.training.get("best_step"), "train_seconds": round(t2 - t1, 1), "created": time.strftime("%Y-%m-%dT%H:%M:%S"),
     }, indent=2))
     return ModelReport(model_dir, True, len(rows), t1 - t0, t2 - t1, steps)

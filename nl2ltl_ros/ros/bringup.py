@@ -1,10 +1,13 @@
-"""Start the nodes: in this process (``Session``) or as two processes (``spawn_nodes``).
+"""Start the nodes: in this process (``Session``) or as supervised processes (``Supervisor``).
 
 ``Session`` owns an isolated ``rclpy.Context``, a MultiThreadedExecutor bound
 to it and spinning in a background thread, the translator and planner nodes
 (components injectable) and a :class:`~.client.CommandClient`.  The demo, the
 benchmark and the in-process tests use it; ``nl2ltl-ros bringup`` spins one in
-the foreground or launches the two console scripts.
+the foreground (:func:`run_bringup`) or launches the console scripts and
+restarts a child that dies (:class:`Supervisor`).  ``namespace`` puts every
+topic and node under it (``/r1/command``, ``/r1/planner_node``); ``ros_args``
+are extra ``--ros-args`` (``-p name:=value``, ``-r from:=to``) for every node.
 """
 
 from __future__ import annotations
@@ -21,6 +24,8 @@ from rclpy.executors import MultiThreadedExecutor
 
 from ..resources import config_dir
 from .client import CommandClient
+
+NODES = ("translator_node", "planner_node")
 
 
 def loopback_env(env: Optional[dict] = None) -> dict:
@@ -51,12 +56,16 @@ class Session:
                  translator_params: Optional[str] = None, planner_params: Optional[str] = None,
                  translator_overrides: Sequence = (), planner_overrides: Sequence = (),
                  nodes: Sequence[str] = ("translator", "planner"), client: bool = True,
-                 num_threads: int = 4, domain_id: Optional[int] = None) -> None:
+                 num_threads: int = 4, domain_id: Optional[int] = None, namespace: Optional[str] = None,
+                 ros_args: Sequence[str] = ()) -> None:
         from rclpy.signals import SignalHandlerOptions
 
         self.context = rclpy.Context()
-        # no rclpy signal handlers: Ctrl-C belongs to the program embedding the session
-        rclpy.init(context=self.context, domain_id=domain_id, signal_handler_options=SignalHandlerOptions.NO)
+        # no rclpy signal handlers: Ctrl-C belongs to the program embedding the session;
+        # ros_args are global to the context: they apply to every node in it
+        rclpy.init(args=["nl2ltl-session", "--ros-args", *ros_args] if ros_args else None, context=self.context,
+                   domain_id=domain_id, signal_handler_options=SignalHandlerOptions.NO)
+        ns = namespace or None
         self.nodes: list = []
         self.translator_node = self.planner_node = None
         try:
@@ -64,7 +73,7 @@ class Session:
                 from .translator_node import TranslatorNode
 
                 tp = default_params("translator_node") if translator_params is None else translator_params
-                self.translator_node = TranslatorNode(translator, context=self.context,
+                self.translator_node = TranslatorNode(translator, context=self.context, namespace=ns,
                                                       cli_args=params_args(tp),
                                                       parameter_overrides=list(translator_overrides))
                 self.nodes.append(self.translator_node)
@@ -72,10 +81,11 @@ class Session:
                 from .planner_node import PlannerNode
 
                 pp = default_params("planner_node") if planner_params is None else planner_params
-                self.planner_node = PlannerNode(planner, context=self.context, cli_args=params_args(pp),
+                self.planner_node = PlannerNode(planner, context=self.context, namespace=ns,
+                                                cli_args=params_args(pp),
                                                 parameter_overrides=list(planner_overrides))
                 self.nodes.append(self.planner_node)
-            self.client = CommandClient(context=self.context) if client else None
+            self.client = CommandClient(context=self.context, namespace=ns) if client else None
             if self.client:
                 self.nodes.append(self.client)
         except BaseException:
@@ -137,21 +147,25 @@ class Session:
         self.close()
 
 
-def node_command(node: str, params_file: Optional[str] = None, extra: Sequence[str] = ()) -> list[str]:
+def node_command(node: str, params_file: Optional[str] = None, extra: Sequence[str] = (),
+                 namespace: Optional[str] = None) -> list[str]:
     """argv that runs a node executable: the installed console script, else ``python -m``."""
     exe = Path(sys.executable).with_name(node)
     base = [str(exe)] if exe.exists() else [sys.executable, "-m", f"nl2ltl_ros.ros.{node}"]
     pf = default_params(node) if params_file is None else params_file
     args = params_args(pf)
-    if extra:
-        args = (args or ["--ros-args"]) + list(extra)
+    more = (["-r", f"__ns:={namespace}"] if namespace else []) + list(extra)
+    if more:
+        args = (args or ["--ros-args"]) + more
     return base + args
 
 
 def spawn_nodes(translator_params: Optional[str] = None, planner_params: Optional[str] = None,
                 translator_extra: Sequence[str] = (), planner_extra: Sequence[str] = (),
-                env: Optional[dict] = None, **popen) -> list[subprocess.Popen]:
+                env: Optional[dict] = None, namespace: Optional[str] = None, **popen) -> list[subprocess.Popen]:
     """Start ``translator_node`` and ``planner_node`` as child processes."""
     env = loopback_env(dict(os.environ if env is None else env))
-    return [subprocess.Popen(node_command("translator_node", translator_params, translator_extra), env=env, **popen),
-            subprocess.Popen(node_command("planner_node", planner_params, planner_extra), env=env, **popen)]
+    return [subprocess.Popen(node_command("translator_node", translator_params, translator_extra, namespace),
+                             env=env, **popen),
+            subprocess.Popen(node_command("planner_node", planner_params, planner_extra, namespace),
+                             env=env, **popen)]

@@ -50,8 +50,9 @@ class Answer:
 
 
 class CommandClient(Node):
-    def __init__(self, *, node_name: str = "nl2ltl_client", context=None, keep_paths: int = 256) -> None:
-        super().__init__(node_name, context=context)
+    def __init__(self, *, node_name: str = "nl2ltl_client", context=None, keep_paths: int = 256,
+                 namespace: Optional[str] = None) -> None:
+        super().__init__(node_name, context=context, namespace=namespace)
         self._cv = threading.Condition()
         self.answers: dict[str, Answer] = {}
         self.unmatched: list[dict] = []
@@ -77,6 +78,7 @@ class CommandClient(Node):
         return False
 
     def send(self, text: str, ident: Optional[str] = None) -> str:
+        """Publish ``text`` under ``ident`` (default: a fresh uuid id, never reused across processes)."""
         ident = ident or m.new_id("client")
         data = json.dumps({"id": ident, "command": text})
         with self._cv:

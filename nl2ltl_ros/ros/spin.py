@@ -1,15 +1,36 @@
-"""The shared tail of every node's ``main()``: spin until Ctrl-C or shutdown."""
+"""The one ``main`` of every node: init, build, spin until Ctrl-C or shutdown, clean exit codes.
+
+``run_node(factory, name)`` is a console script's whole body::
+
+    def main(args=None) -> int:
+        return run_node(PlannerNode, "planner_node", args)
+
+Exit codes: 0 after Ctrl-C/shutdown, 2 for invalid parameters (``ConfigError``:
+one line naming the parameter and its range, no traceback), 1 when the node
+cannot start for another reason (``StartError`` or any exception: one line).
+"""
 
 from __future__ import annotations
 
+import sys
+from typing import Callable, Optional
+
+import rclpy
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
+
+from .messages import safe_log
+from .params import ConfigError
+
+
+class StartError(RuntimeError):
+    """A node that cannot start for a reason other than its parameters (e.g. no model)."""
 
 
 def spin_until_shutdown(node: Node, *, num_threads: int = 2) -> int:
     """Spin ``node`` on a MultiThreadedExecutor (slow work in its own callback
     group stays off the subscription thread), then destroy it; returns exit code 0."""
-    executor = MultiThreadedExecutor(num_threads=num_threads)
+    executor = MultiThreadedExecutor(num_threads=num_threads, context=node.context)
     executor.add_node(node)
     try:
         executor.spin()
@@ -19,3 +40,34 @@ def spin_until_shutdown(node: Node, *, num_threads: int = 2) -> int:
         executor.shutdown()
         node.destroy_node()
     return 0
+
+
+def _fail(name: str, msg: str, code: int) -> int:
+    print(f"{name}: error: {safe_log(msg, 2000)}", file=sys.stderr, flush=True)
+    return code
+
+
+def run_node(factory: Callable[[], Node], name: str, args: Optional[list] = None, *,
+             num_threads: int = 2) -> int:
+    """``rclpy.init(args)``, ``node = factory()``, spin; the exit code (see the module doc)."""
+    try:
+        rclpy.init(args=args)
+    except Exception as e:  # noqa: BLE001 - a malformed --ros-args: rcl's message, one line
+        return _fail(name, f"invalid ROS arguments: {str(e).splitlines()[0]}", 2)
+    try:
+        try:
+            node = factory()
+        except ConfigError as e:
+            return _fail(name, f"invalid parameter: {e}", 2)
+        except (KeyboardInterrupt, ExternalShutdownException):
+            return 0
+        except Exception as e:  # noqa: BLE001 - StartError, a missing world, a model that does not load
+            if not rclpy.ok():  # stopped (Ctrl-C) while starting
+                return 0
+            return _fail(name, f"cannot start: {str(e).splitlines()[0] if str(e) else type(e).__name__}", 1)
+        return spin_until_shutdown(node, num_threads=num_threads)
+    except KeyboardInterrupt:
+        return 0
+    finally:
+        if rclpy.ok():
+            rclpy.shutdown()

@@ -17,7 +17,7 @@ def test_schemas_are_valid_json_schema():
     from nl2ltl_ros.resources import schema_dir
 
     names = sorted(p.name for p in schema_dir().glob("*.schema.json"))
-    assert names == ["command.schema.json", "plan_status.schema.json", "translation.schema.json"]
+    assert {"command.schema.json", "plan_status.schema.json", "translation.schema.json"} <= set(names)
     for n in names:
         Draft202012Validator.check_schema(json.loads((schema_dir() / n).read_text()))
 

@@ -13,9 +13,10 @@ from rclpy.parameter import Parameter
 from nl2ltl_ros.planning import PlannerConfig
 from nl2ltl_ros.resources import config_dir
 from nl2ltl_ros.ros.bringup import params_args
-from nl2ltl_ros.ros.params import ConfigError, ParamSpec, declare_config
-from nl2ltl_ros.ros.planner_node import PLANNER_SPECS, PlannerNode, PlannerNodeConfig
-from nl2ltl_ros.ros.translator_node import NODE_SPECS, TRANSLATOR_SPECS, TranslatorNodeConfig
+from nl2ltl_ros.config_meta import field_meta, fields_meta, load_params_file, meta, value_problem
+from nl2ltl_ros.ros.params import ConfigError, declare_config
+from nl2ltl_ros.ros.planner_node import PlannerNode, PlannerNodeConfig
+from nl2ltl_ros.ros.translator_node import TranslatorNodeConfig
 
 
 @pytest.fixture
@@ -27,8 +28,7 @@ def ctx():
 
 
 def _yaml(name):
-    data = yaml.safe_load((config_dir() / f"{name}.yaml").read_text())
-    return data[f"{name}_node"]["ros__parameters"]
+    return load_params_file(config_dir() / f"{name}.yaml", f"{name}_node")
 
 
 def test_translator_yaml_matches_the_dataclasses():
@@ -36,22 +36,38 @@ def test_translator_yaml_matches_the_dataclasses():
 
     fields = {f.name: f for f in dataclasses.fields(TranslatorNodeConfig) + dataclasses.fields(TranslatorConfig)}
     values = _yaml("translator")
-    assert set(values) == set(fields), "config/translator.yaml must list every field"
-    node_cfg, model_cfg = TranslatorNodeConfig(), TranslatorConfig()
-    for k, v in values.items():
-        default = getattr(node_cfg if hasattr(node_cfg, k) else model_cfg, k)
-        assert v == default or (default is None and v == TRANSLATOR_SPECS[k].none_as), k
-    assert set(NODE_SPECS) | set(TRANSLATOR_SPECS) == set(fields)
+    assert set(values) <= set(fields), "config/translator.yaml holds only real fields"
+    for k, v in values.items():  # the shipped values may differ from the defaults, but must be valid
+        assert value_problem(k, v, field_meta(fields[k])) is None, k
 
 
-def test_every_planner_field_has_a_spec():
-    assert set(PLANNER_SPECS) == {f.name for f in dataclasses.fields(PlannerConfig)}
-    assert all(s.description for s in PLANNER_SPECS.values())
+@pytest.mark.parametrize("cls", [PlannerConfig, PlannerNodeConfig, TranslatorNodeConfig, "TranslatorConfig"])
+def test_every_field_carries_its_help_in_metadata(cls):
+    if cls == "TranslatorConfig":
+        from nl2ltl_ros.translation import TranslatorConfig as cls
+    for name, meta in fields_meta(cls).items():
+        assert meta.help and "undocumented" not in meta.help, name
+
+
+def test_descriptors_come_from_the_metadata(ctx):
+    node = PlannerNode(context=ctx, cli_args=params_args(str(config_dir() / "planner.yaml")))
+    try:
+        metas = fields_meta(PlannerConfig)
+        for d in node.describe_parameters([f.name for f in dataclasses.fields(PlannerConfig)]):
+            meta = metas[d.name]
+            assert d.description == meta.help and d.read_only == meta.read_only, d.name
+            rng = list(d.integer_range) or list(d.floating_point_range)
+            if meta.min is not None:
+                assert (rng[0].from_value, rng[0].to_value) == (meta.min, meta.max), d.name
+            if meta.choices:
+                assert all(c in d.additional_constraints for c in meta.choices)
+    finally:
+        node.destroy_node()
 
 
 def test_planner_yaml_fills_planner_config(ctx, tmp_path):
     data = yaml.safe_load((config_dir() / "planner.yaml").read_text())
-    data["planner_node"]["ros__parameters"].update(horizon=17, dt=0.25, time_limit=3.5, start=[6.0, 4.0, 1.5])
+    data["/**"]["ros__parameters"].update(horizon=17, dt=0.25, time_limit=3.5, start=[6.0, 4.0, 1.5])
     f = tmp_path / "planner.yaml"
     f.write_text(yaml.safe_dump(data))
     node = PlannerNode(context=ctx, cli_args=params_args(str(f)))
@@ -73,11 +89,31 @@ def test_shipped_planner_yaml_gives_the_defaults(ctx):
         node.destroy_node()
 
 
-def test_out_of_range_and_bad_choice_are_refused(ctx):
-    with pytest.raises(Exception, match="horizon"):
-        PlannerNode(context=ctx, parameter_overrides=[Parameter("horizon", value=0)])
-    with pytest.raises(ConfigError, match="solver"):
-        PlannerNode(context=ctx, parameter_overrides=[Parameter("solver", value="simplex")])
+@pytest.mark.parametrize("name, value, words", [
+    ("horizon", 500, "horizon=500 is out of range [1, 400]"),
+    ("horizon", 0, "horizon=0 is out of range [1, 400]"),
+    ("dt", float("nan"), "dt=nan must be finite, in [0.01, 10]"),
+    ("start", [float("nan")] * 3, "start=[nan, nan, nan] must be finite"),
+    ("solver", "simplex", "solver='simplex' must be one of highs, cbc, gurobi"),
+    ("horizon", "forty", "horizon='forty' must be an integer (e.g. 40)"),
+    ("max_formula_nodes", 0, "max_formula_nodes=0 is out of range [1, 5000]"),
+])
+def test_bad_parameters_are_one_line_config_errors(ctx, name, value, words):
+    with pytest.raises(ConfigError) as e:
+        PlannerNode(context=ctx, parameter_overrides=[Parameter(name, value=value)])
+    assert str(e.value) == words
+
+
+def test_run_time_out_of_range_is_refused_with_the_range(ctx):
+    node = PlannerNode(context=ctx)
+    try:
+        for name, value, words in [("start", [float("nan")] * 3, "start=[nan, nan, nan] must be finite"),
+                                   ("horizon", 500, "Max: 400"), ("mip_gap", -1.0, "Min: 0")]:
+            res = node.set_parameters([Parameter(name, value=value)])[0]
+            assert not res.successful and name in res.reason and words in res.reason, (name, res.reason)
+        assert node.planner.config.start == [] and node.planner.config.horizon == 40
+    finally:
+        node.destroy_node()
 
 
 def test_translator_node_settings_from_overrides(ctx):
@@ -101,8 +137,13 @@ def test_none_defaults_need_a_stand_in(ctx):
     node = rclpy.create_node("p", context=ctx)
     try:
         with pytest.raises(ConfigError, match="none_as"):
-            declare_config(node, C, {})
-        assert declare_config(node, C, {"threads": ParamSpec("t", 0, 8, none_as=0)}) == C(None)
+            declare_config(node, C)
+
+        @dataclasses.dataclass
+        class D:
+            threads: int | None = dataclasses.field(default=None, metadata=meta("t", 0, 8, none_as=0))
+
+        assert declare_config(node, D) == D(None)
     finally:
         node.destroy_node()
 

@@ -138,4 +138,4 @@ def test_resent_id_is_answered_once(session_factory):
     a = s.client.wait("same", 5)
     time.sleep(0.5)
     assert a.translation["status"] == "ok" and tr.calls == 1
-    assert s.translator_node.counts["resent"] == 2
+    assert s.translator_node.counts["resent"] + s.translator_node.counts["replayed"] == 2

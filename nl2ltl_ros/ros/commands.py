@@ -1,0 +1,116 @@
+"""The ROS side of ``nl2ltl-ros bringup`` and ``nl2ltl-ros send`` (cli/ does not import rclpy).
+
+Both take ``namespace`` (every topic and node under it) and ``ros_args`` (the
+words after ``--ros-args``, passed to every node: ``-p name:=value``, ``-r a:=b``).
+"""
+
+from __future__ import annotations
+
+import signal
+import sys
+import threading
+from typing import Optional, Sequence
+
+from . import messages as m
+from .bringup import loopback_env, node_command
+
+
+def _normalize_ns(ns: Optional[str]) -> Optional[str]:
+    if not ns:
+        return None
+    return ns if ns.startswith("/") else "/" + ns
+
+
+def bringup(*, processes: bool, translator_params: Optional[str], planner_params: Optional[str],
+            model_dir: Optional[str], namespace: Optional[str], ros_args: Sequence[str]) -> int:
+    loopback_env()
+    ns = _normalize_ns(namespace)
+    if processes:
+        return _bringup_processes(translator_params, planner_params, model_dir, ns, ros_args)
+    from rclpy.parameter import Parameter
+
+    from .bringup import Session
+    from .params import ConfigError
+
+    over = [Parameter("model_dir", value=model_dir)] if model_dir else []
+    try:
+        session = Session(translator_params=translator_params, planner_params=planner_params,
+                          translator_overrides=over, client=False, namespace=ns, ros_args=list(ros_args))
+    except ConfigError as e:
+        print(f"error: invalid parameter: {m.safe_log(e, 1000)}", file=sys.stderr)
+        return 2
+    except Exception as e:  # noqa: BLE001 - StartError (no model), a missing world, bad --ros-args
+        print(f"error: cannot start the nodes: {m.safe_log(str(e).splitlines()[0] if str(e) else e, 1000)}",
+              file=sys.stderr)
+        return 1
+    where = f" in namespace {ns}" if ns else ""
+    print(f"translator_node and planner_node running{where} (topics command -> ltl -> plan, plan_status, "
+          "regions); Ctrl-C stops", flush=True)
+    try:
+        session.spin_forever()
+    finally:
+        session.close()
+    return 0
+
+
+def _bringup_processes(translator_params, planner_params, model_dir, ns, ros_args) -> int:
+    import os
+
+    from .supervisor import Supervisor
+
+    textra = (["-p", f"model_dir:={model_dir}"] if model_dir else []) + list(ros_args)
+    sup = Supervisor({"translator_node": node_command("translator_node", translator_params, textra, ns),
+                      "planner_node": node_command("planner_node", planner_params, list(ros_args), ns)},
+                     env=loopback_env(dict(os.environ)))
+    stop = threading.Event()
+    old = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
+    code: Optional[int] = None
+    try:
+        sup.start()
+        while code is None and not stop.wait(0.3):
+            code = sup.poll()
+    finally:
+        exits = sup.stop()
+        for sig, h in old.items():
+            signal.signal(sig, h)
+    if code is not None:
+        return code
+    clean = (0, -signal.SIGINT, -signal.SIGTERM)
+    return 0 if all(c in clean for c in exits) else 1
+
+
+def send(text: str, *, ident: Optional[str], timeout: float, plan: bool, namespace: Optional[str],
+         ros_args: Sequence[str]):
+    """Publish one command, wait for its answers; ``(answer, error message or None)``."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+
+    from .client import CommandClient
+
+    loopback_env()
+    ctx = rclpy.Context()
+    rclpy.init(args=["nl2ltl-send", "--ros-args", *ros_args] if ros_args else None, context=ctx)
+    client = CommandClient(node_name="nl2ltl_send", context=ctx, namespace=_normalize_ns(namespace))
+    ex = SingleThreadedExecutor(context=ctx)
+    ex.add_node(client)
+
+    def spin() -> None:
+        try:
+            ex.spin()
+        except Exception:  # noqa: BLE001 - ends with the context
+            pass
+
+    spinner = threading.Thread(target=spin, daemon=True)
+    spinner.start()
+    try:
+        if not client.wait_for_nodes(timeout=timeout, planner=plan):
+            where = f" in namespace {namespace}" if namespace else ""
+            return None, (f"no translator_node (and planner_node) found{where}; start them with "
+                          "`nl2ltl-ros bringup`")
+        ident = client.send(text, ident)
+        return client.wait(ident, timeout, plan=plan, resend_every=5.0), None
+    finally:
+        ex.shutdown(timeout_sec=2.0)
+        spinner.join(timeout=2.0)
+        client.destroy_node()
+        rclpy.shutdown(context=ctx)

@@ -1,0 +1,85 @@
+"""Supervise node processes: restart a child that dies, keep the others running.
+
+``nl2ltl-ros bringup --processes`` runs the node executables under a
+:class:`Supervisor`.  A child that exits (killed, crashed) is restarted at once
+and the others keep running; the latched topics and the nodes' replay memory
+make the restart transparent to clients (a restarted planner gets the last
+``ltl`` sample; a resent command is not planned twice).  A child that exits
+with code 2 (invalid parameters: restarting cannot help), or dies more than
+``max_restarts`` times within ``window_s`` seconds, stops the bringup.
+"""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from typing import Optional, Sequence, TextIO
+
+BAD_PARAMS = 2
+
+
+@dataclass
+class Child:
+    name: str
+    argv: list
+    proc: Optional[subprocess.Popen] = None
+    deaths: list = field(default_factory=list)  # monotonic times of unexpected exits
+
+
+class Supervisor:
+    def __init__(self, commands: dict[str, Sequence[str]], env: Optional[dict] = None, *,
+                 max_restarts: int = 5, window_s: float = 60.0, out: TextIO = sys.stdout) -> None:
+        self.children = [Child(name, list(argv)) for name, argv in commands.items()]
+        self.env, self.max_restarts, self.window_s, self.out = env, max_restarts, window_s, out
+
+    def _say(self, text: str) -> None:
+        print(text, file=self.out, flush=True)
+
+    def start(self) -> "Supervisor":
+        for c in self.children:
+            c.proc = subprocess.Popen(c.argv, env=self.env)
+        self._say("started " + " and ".join(f"{c.name} (pid {c.proc.pid})" for c in self.children)
+                  + "; Ctrl-C stops")
+        return self
+
+    def pids(self) -> dict[str, int]:
+        return {c.name: c.proc.pid for c in self.children if c.proc is not None}
+
+    def poll(self) -> Optional[int]:
+        """Restart dead children; an exit code when the bringup must stop, else None."""
+        now = time.monotonic()
+        for c in self.children:
+            code = c.proc.poll() if c.proc is not None else None
+            if code is None:
+                continue
+            if code == BAD_PARAMS:
+                self._say(f"error: {c.name} refused its parameters (exit code 2); not restarting it")
+                return BAD_PARAMS
+            c.deaths = [t for t in c.deaths if now - t < self.window_s] + [now]
+            if len(c.deaths) > self.max_restarts:
+                self._say(f"error: {c.name} died {len(c.deaths)} times in {self.window_s:g} s "
+                          f"(last exit code {code}); giving up")
+                return 1
+            old = c.proc.pid
+            c.proc = subprocess.Popen(c.argv, env=self.env)
+            self._say(f"{c.name} (pid {old}) exited with code {code}; restarted it as pid {c.proc.pid}")
+        return None
+
+    def stop(self, timeout: float = 15.0) -> list[int]:
+        """SIGINT every child (the nodes shut down cleanly), then kill what is left; exit codes."""
+        for c in self.children:
+            if c.proc is not None and c.proc.poll() is None:
+                c.proc.send_signal(signal.SIGINT)
+        codes = []
+        for c in self.children:
+            if c.proc is None:
+                continue
+            try:
+                codes.append(c.proc.wait(timeout=timeout))
+            except subprocess.TimeoutExpired:
+                c.proc.kill()
+                codes.append(c.proc.wait())
+        return codes
