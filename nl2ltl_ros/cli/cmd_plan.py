@@ -57,7 +57,7 @@ def run(args) -> int:
         print(json.dumps(result.to_dict()))
     else:
         print(result.summary())
-    code = 0 if result.ok else (2 if result.reason.startswith(("malformed", "unknown", "bad start")) else 1)
+    code = 0 if result.ok else (2 if result.error_kind is not None and result.error_kind.is_request_error else 1)
     if args.rrd and result.ok:
         try:
             from ..viz.rerun_viz import write_plan_recording

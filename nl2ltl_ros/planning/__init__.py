@@ -6,7 +6,8 @@ which the planner loads on first use.
 
 from .config import PlannerConfig
 from .planner import Planner
-from .results import PlanResult, PlanStatus
+from .results import ErrorKind, PlanResult, PlanStatus, Timing
 from .world import Region, World, load_world
 
-__all__ = ["Planner", "PlannerConfig", "PlanResult", "PlanStatus", "Region", "World", "load_world"]
+__all__ = ["ErrorKind", "Planner", "PlannerConfig", "PlanResult", "PlanStatus", "Region", "Timing", "World",
+           "load_world"]

@@ -93,3 +93,34 @@ def sample(states: np.ndarray, inputs: np.ndarray, dt: float, per_step: int) -> 
     dense = np.concatenate([q, dq], axis=-1).reshape(steps * per_step, NX)
     times = (np.arange(steps)[:, None] * dt + taus[None, :]).reshape(-1)
     return times, dense
+
+
+class DoubleIntegrator:
+    """The motion model the planner injects into the encoder and the verifier.
+
+    A model gives (numpy) ``discretize``/``rollout``/``sample`` for checking plans and
+    ``milp(opti, x0, T, cfg, lower, upper, hover, binary)`` → :class:`~.motion.Trajectory`
+    for the MILP: knots, inputs, objective, lasso, and per step the points whose convex
+    hull holds the continuous position path (here the quadratic Bézier control points).
+    The region constraints only use that hull, so another model with the same guarantee
+    plugs in without touching :mod:`.encoding` (as stlpy takes its ``LinearSystem``).
+    """
+
+    nx, nu = NX, NU
+
+    def discretize(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        return discretize(dt)
+
+    def rollout(self, x0: np.ndarray, inputs: np.ndarray, dt: float) -> np.ndarray:
+        return rollout(x0, inputs, dt)
+
+    def sample(self, states: np.ndarray, inputs: np.ndarray, dt: float, per_step: int):
+        return sample(states, inputs, dt, per_step)
+
+    def milp(self, opti, x0: np.ndarray, T: int, cfg, lower: np.ndarray, upper: np.ndarray, hover: bool, binary):
+        from .motion import double_integrator_milp  # casadi only from here on
+
+        return double_integrator_milp(opti, x0, T, cfg, lower, upper, hover, binary)
+
+
+DOUBLE_INTEGRATOR = DoubleIntegrator()

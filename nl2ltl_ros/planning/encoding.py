@@ -3,7 +3,7 @@
 Formulation (``T`` = horizon, knots ``x_0..x_T ∈ R^12``, inputs ``u_0..u_{T-1}``)::
 
     min  dt · Σ_k ||u_k||_1
-    s.t. x_0 = x_start,  x_{k+1} = A x_k + B u_k                (exact ZOH)
+    s.t. x_0 = x_start,  x_{k+1} = A x_k + B u_k     (exact ZOH; rows from the motion model, :mod:`.motion`)
          box bounds on v, θ, θ̇, u at the knots; p_k, θ_k and the mid Bézier
          points q_k + dt/2·q̇_k inside the bounds, so the whole continuous path is in
          λ ∈ {0,1}^T, Σ λ_l = 1,  |x_T − x_l| ≤ M_x (1 − λ_l)      (lasso: x_T = x_l)
@@ -59,6 +59,7 @@ import numpy as np
 from ..ltl.ast import Atom, Binary, Constant, Formula, Unary
 from ..ltl.grammar import Op
 from .config import PlannerConfig
+from .dynamics import DOUBLE_INTEGRATOR
 from .analysis import needs_steps, polarity  # noqa: F401 - polarity re-exported
 from .geometry import RegionConstraints
 from .world import World
@@ -81,8 +82,8 @@ class Model:
 
 
 class _Builder(RegionConstraints):
-    def __init__(self, formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarray, hover: bool):
-        self.hover = hover
+    def __init__(self, formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarray, hover: bool, dynamics):
+        self.hover, self.dyn = hover, dynamics
         self.f, self.w, self.c, self.T = formula, world, cfg, int(cfg.horizon)
         self.opti = ca.Opti("conic")
         self.nbin = 0
@@ -111,67 +112,12 @@ class _Builder(RegionConstraints):
     def ones(self, n: int) -> ca.DM:
         return ca.DM.ones(n)
 
-    # -- dynamics and lasso --------------------------------------------------
+    # -- dynamics and lasso (the injected motion model) ----------------------
     def _dynamics(self, x0: np.ndarray) -> None:
-        """Knots, inputs, limits, lasso and the L1 objective.
-
-        The attitude channel is decoupled from position and from every AP, so
-        when the start is level and at rest (θ = θ̇ = 0) the optimum keeps it at
-        0 and only the translational 6D part enters the MILP (attitude rows are
-        constant zeros).  Otherwise all 12 states are optimised.
-        """
-        o, c, T = self.opti, self.c, self.T
-        full = bool(np.any(x0[3:6]) or np.any(x0[9:12]))
-        ch = [0, 1, 2, 3, 4, 5] if full else [0, 1, 2]  # configuration coordinates optimised
-        nq = len(ch)
-        Q, DQ, W = o.variable(nq, T + 1), o.variable(nq, T + 1), o.variable(nq, T)
-        zeros = lambda n: ca.DM.zeros(3, n)  # noqa: E731
-        if full:
-            X = ca.vertcat(Q, DQ)
-            U = W
-        else:
-            X = ca.vertcat(Q, zeros(T + 1), DQ, zeros(T + 1))
-            U = ca.vertcat(W, zeros(T))
-        q0 = np.concatenate([x0[ch], x0[[6 + i for i in ch]]])
-        o.subject_to(ca.vertcat(Q[:, 0], DQ[:, 0]) == q0)
-        o.subject_to(ca.vec(Q[:, 1:]) == ca.vec(Q[:, :T] + c.dt * DQ[:, :T] + 0.5 * c.dt ** 2 * W))
-        o.subject_to(ca.vec(DQ[:, 1:]) == ca.vec(DQ[:, :T] + c.dt * W))
-        P, V = Q[0:3, :], DQ[0:3, :]
-        self.P, self.P1, self.P2 = P[:, :T], P[:, :T] + 0.5 * c.dt * V[:, :T], P[:, 1:]
-        lo, hi = ca.repmat(ca.DM(self.lo), 1, T), ca.repmat(ca.DM(self.hi), 1, T)
-        o.subject_to(o.bounded(ca.vec(lo), ca.vec(P[:, 1:]), ca.vec(hi)))
-        o.subject_to(o.bounded(ca.vec(lo), ca.vec(self.P1), ca.vec(hi)))
-        o.subject_to(o.bounded(-c.max_velocity, ca.vec(V[:, 1:]), c.max_velocity))
-        o.subject_to(o.bounded(-c.max_acceleration, ca.vec(W[0:3, :]), c.max_acceleration))
-        ranges = [self.hi - self.lo]
-        vel_ranges = [[2 * c.max_velocity] * 3]
-        if full:
-            th, om = Q[3:6, :], DQ[3:6, :]
-            o.subject_to(o.bounded(-c.max_attitude, ca.vec(th[:, 1:]), c.max_attitude))
-            o.subject_to(o.bounded(-c.max_attitude, ca.vec(th[:, :T] + 0.5 * c.dt * om[:, :T]), c.max_attitude))
-            o.subject_to(o.bounded(-c.max_attitude_rate, ca.vec(om[:, 1:]), c.max_attitude_rate))
-            o.subject_to(o.bounded(-c.max_attitude_accel, ca.vec(W[3:6, :]), c.max_attitude_accel))
-            ranges.append([2 * c.max_attitude] * 3)
-            vel_ranges.append([2 * c.max_attitude_rate] * 3)
-        Z = ca.vertcat(Q, DQ)
-        if self.hover:
-            lam = ca.DM.zeros(T)
-            lam[T - 1] = 1
-            o.subject_to(Z[:, T] == Z[:, T - 1])
-        else:
-            lam = self.binary(T)
-            o.subject_to(ca.sum1(lam) == 1)
-            mx = np.concatenate(ranges + vel_ranges)
-            gap = ca.repmat(Z[:, T], 1, T) - Z[:, :T]
-            slack = ca.mtimes(ca.DM(mx), (1 - lam).T)
-            o.subject_to(ca.vec(gap) <= ca.vec(slack))
-            o.subject_to(ca.vec(gap) >= -ca.vec(slack))
-        S = o.variable(nq, T)
-        o.subject_to(ca.vec(S) >= ca.vec(W))
-        o.subject_to(ca.vec(S) >= -ca.vec(W))
-        self.X, self.U, self.lam = X, U, lam
-        self.objective = c.dt * ca.sum1(ca.sum2(S))
-        o.minimize(self.objective)
+        tr = self.dyn.milp(self.opti, x0, self.T, self.c, self.lo, self.hi, self.hover, self.binary)
+        self.X, self.U, self.lam, self.objective = tr.X, tr.U, tr.lam, tr.objective
+        self.P, self.P1, self.P2 = tr.P, tr.P1, tr.P2
+        self.opti.minimize(self.objective)
 
     def sel(self, v) -> ca.MX:
         """``v_l`` for the loop start l chosen by λ."""
@@ -274,13 +220,17 @@ class _Builder(RegionConstraints):
         return y
 
 def build(formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarray, hover: bool = False,
-          effort_cut: bool = True) -> Model:
+          effort_cut: bool = True, dynamics=DOUBLE_INTEGRATOR) -> Model:
     """Build the MILP for ``formula`` from start state ``x0 (12,)``; atoms must exist in ``world``.
+
+    ``dynamics`` is the motion model (default the 12D double integrator, see
+    :class:`~.dynamics.DoubleIntegrator`): it adds the knots, inputs, limits, lasso and
+    objective; this module adds the formula and the regions on top of its hull points.
 
     ``hover=True`` fixes the loop to ``l = T-1`` (``x_T = x_{T-1}``: the plan ends
     hovering, the trace ends ``w_{T-1}^ω``), which removes λ's T binaries.
     """
-    b = _Builder(formula, world, cfg, np.asarray(x0, float), hover)
+    b = _Builder(formula, world, cfg, np.asarray(x0, float), hover, dynamics)
     for obs in world.obstacles:
         b.obstacle(obs)
     x0 = np.asarray(x0, float)

@@ -1,17 +1,25 @@
 """The planner facade: formula (text or AST) + start → verified :class:`PlanResult`.
 
-Pipeline: parse → check atoms against the world (ERROR, no model built) →
-check the start → geometric pre-checks (:mod:`.precheck`, INFEASIBLE with a
-proof) → build the lasso MILP (:mod:`.encoding`) → solve within what is left of
-``time_limit`` (:mod:`.solve`) → verify independently (:mod:`.verify`).  A plan
-that fails verification is returned as ERROR with the violations, never as a
-success.  Each call builds its own model, so one :class:`Planner` may serve
-calls from several threads.
+Stages, each a method and each timed in :class:`~.results.Timing`:
+
+1. ``_parse``: text → formula, atoms checked against the world (ERROR, no model built);
+2. ``_start_state``: the start checked (ERROR);
+3. geometric pre-checks (:mod:`.precheck`): INFEASIBLE with a proof;
+4. ``_search``: the coarse-to-fine shortcut (:mod:`.refine`), then the full lasso MILP
+   (:mod:`.encoding`) for each allowed loop kind, within what is left of ``time_limit``;
+   it ends in one :class:`~.solve.SolveOutcome`;
+5. ``_finish``: the outcome's status, independent verification (:mod:`.verify`) and the
+   certified gap.  A plan that fails verification is returned as ERROR with the
+   violations, never as a success.
+
+Each call builds its own model, so one :class:`Planner` may serve calls from several threads.
 """
 
 from __future__ import annotations
 
+import math
 import time
+from dataclasses import dataclass
 from typing import Optional, Sequence, Union
 
 import numpy as np
@@ -20,165 +28,219 @@ from ..ltl.ast import Formula, atoms
 from ..ltl.errors import LTLSyntaxError
 from ..ltl.infix import parse_infix, print_infix
 from .config import PlannerConfig
-from .dynamics import POS, VEL, start_state
+from .dynamics import DOUBLE_INTEGRATOR, POS, VEL, start_state
 from .precheck import unsatisfiable_reason
 from .refine import coarse_config, restrict_to_schedule
-from .results import PlanResult, PlanStatus
+from .results import ErrorKind, PlanResult, PlanStatus, Timing
 from .verify import verify_plan
 from .world import World, load_world
 
 
-def model_time(t_call: float, sizes: dict) -> float:
-    """Wall time since the call started, less the time already spent solving."""
-    return time.perf_counter() - t_call - sizes.get("build_time", 0.0) - sizes.get("solve_time", 0.0)
+class PlanError(Exception):
+    """A request the planner cannot take, with its :class:`ErrorKind`."""
+
+    def __init__(self, kind: ErrorKind, message: str):
+        super().__init__(message)
+        self.kind, self.message = kind, message
+
+
+@dataclass
+class _Attempt:
+    """What the search ended with: the outcome, the loop kind, whether it came from the shortcut."""
+
+    out: "object"  # solve.SolveOutcome (casadi is imported only when a model is built)
+    hover: bool
+    refined: bool = False
+    note: str = ""
 
 
 class Planner:
-    """``Planner(config, world=None).plan(formula, start=None) -> PlanResult``."""
+    """``Planner(config, world=None, dynamics=None).plan(formula, start=None) -> PlanResult``.
 
-    def __init__(self, config: Optional[PlannerConfig] = None, world: Optional[World] = None):
+    ``dynamics`` is the motion model handed to the encoder and the verifier (default the
+    12D double integrator, :class:`~.dynamics.DoubleIntegrator`)."""
+
+    def __init__(self, config: Optional[PlannerConfig] = None, world: Optional[World] = None, dynamics=None):
         self.config = config or PlannerConfig()
         self.world = world if world is not None else load_world(self.config.world)
+        self.dynamics = dynamics or DOUBLE_INTEGRATOR
 
     def plan(self, formula: Union[Formula, str], start: Optional[Sequence[float]] = None,
              horizon: Optional[int] = None) -> PlanResult:
-        """Plan for ``formula`` from ``start`` ((3,) position or (12,) state; default: config, then world)."""
+        """Plan for ``formula`` (infix text or AST) from ``start``.
+
+        ``start``: a ``(3,)`` position (the drone at rest and level there) or a full ``(12,)``
+        state ``[p (3), θ (3), ṗ (3), θ̇ (3)]`` in the world frame, e.g. from odometry; a
+        moving start is planned from its velocity.  None: ``config.start``, then the world's.
+        ``horizon`` overrides ``config.horizon`` for this call."""
         t_call = time.perf_counter()
         cfg = self.config if horizon is None else self.config.replace(horizon=int(horizon))
-        text = formula if isinstance(formula, str) else None
+        timing = Timing()
+        text = formula if isinstance(formula, str) else ""
 
         def result(status: PlanStatus, reason: str, **kw) -> PlanResult:
-            return PlanResult(status, reason, formula=text or "", horizon=cfg.horizon, dt=cfg.dt, **kw)
+            timing.total = time.perf_counter() - t_call
+            return PlanResult(status, reason, formula=text, horizon=cfg.horizon, dt=cfg.dt, timing=timing,
+                              solve_time=timing.solve + timing.coarse, build_time=timing.build, **kw)
 
+        try:
+            with timing.stage("parse"):
+                formula, text = self._parse(formula)
+                x0 = self._start_state(start, cfg)
+        except PlanError as e:
+            return result(PlanStatus.ERROR, e.message, error_kind=e.kind)
+        with timing.stage("precheck"):
+            proof = unsatisfiable_reason(formula, self.world, x0[POS])
+        if proof:
+            return result(PlanStatus.INFEASIBLE, proof)
+        attempt = self._search(formula, cfg, x0, t_call + cfg.time_limit, timing)
+        return self._finish(formula, cfg, x0, attempt, timing, result, t_call)
+
+    # -- stages -----------------------------------------------------------------------------
+    def _parse(self, formula: Union[Formula, str]) -> tuple[Formula, str]:
         if isinstance(formula, str):
+            text = formula
             try:
-                formula = parse_infix(formula)
+                formula = parse_infix(text)
                 if atoms(formula) - set(self.world.regions):
                     try:  # Spot's compact ``Fred_room``: split it against the world's APs
                         formula = parse_infix(text, known_atoms=self.world.regions)
                     except LTLSyntaxError:
                         pass  # reported below as an unknown atomic proposition
             except LTLSyntaxError as e:
-                return result(PlanStatus.ERROR, f"malformed formula: {e.message} at position {e.position}")
+                raise PlanError(ErrorKind.MALFORMED_FORMULA,
+                                f"malformed formula: {e.message} at position {e.position}") from None
         try:
-            text = text or print_infix(formula)
+            text = print_infix(formula) if not isinstance(formula, str) else formula
             unknown = sorted(atoms(formula) - set(self.world.regions))
         except Exception as e:  # noqa: BLE001 - not a formula object
-            return result(PlanStatus.ERROR, f"not a formula: {e}")
+            raise PlanError(ErrorKind.NOT_A_FORMULA, f"not a formula: {e}") from None
         if unknown:
-            return result(PlanStatus.ERROR, f"unknown atomic proposition(s) {', '.join(unknown)}: world "
-                        f"{self.world.name} has {', '.join(self.world.atoms)}")
+            raise PlanError(ErrorKind.UNKNOWN_ATOM, f"unknown atomic proposition(s) {', '.join(unknown)}: world "
+                            f"{self.world.name} has {', '.join(self.world.atoms)}")
+        return formula, text
+
+    def _start_state(self, start, cfg: PlannerConfig) -> np.ndarray:
         try:
             x0 = start_state(start if start is not None else (cfg.start or self.world.start))
         except ValueError as e:
-            return result(PlanStatus.ERROR, f"bad start: {e}")
-        problem = self._start_problem(x0, cfg)
-        if problem:
-            return result(PlanStatus.ERROR, problem)
-        reason = unsatisfiable_reason(formula, self.world, x0[POS])
-        if reason:
-            return result(PlanStatus.INFEASIBLE, reason)
+            raise PlanError(ErrorKind.BAD_START, f"bad start: {e}") from None
+        p = x0[POS]
+        if not self.world.in_bounds(p):
+            raise PlanError(ErrorKind.BAD_START, f"bad start: {p.tolist()} is outside the map bounds "
+                            f"{self.world.lower.tolist()}..{self.world.upper.tolist()}")
+        hit = self.world.in_obstacle(p)
+        if hit:
+            raise PlanError(ErrorKind.BAD_START, f"bad start: {p.tolist()} is inside obstacle {hit}")
+        if np.abs(x0[VEL]).max() > cfg.max_velocity or np.abs(x0[3:6]).max() > cfg.max_attitude:
+            raise PlanError(ErrorKind.BAD_START, "bad start: velocity or attitude exceeds the configured limits")
+        return x0
+
+    def _search(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, deadline: float,
+                timing: Timing) -> _Attempt:
+        """Coarse-to-fine first (any failure falls through), then the full MILP per loop kind."""
         from .solve import Outcome
 
-        sizes: dict = {}
-        out, hover, refined, note = None, True, False, ""
+        note = ""
         ccfg = coarse_config(cfg, formula)
-        if ccfg is not None:  # coarse-to-fine (see .refine); any failure falls through to the full MILP
-            t_c = time.perf_counter()
-            coarse = Planner(ccfg, self.world).plan(formula, start=x0)
-            sizes["solve_time"] = time.perf_counter() - t_c  # the coarse plan counts as solving
+        if ccfg is not None:
+            with timing.stage("coarse"):
+                coarse = Planner(ccfg, self.world, self.dynamics).plan(formula, start=x0)
             if coarse.ok:
                 hover = coarse.loop_index == ccfg.horizon - 1
-                step = self._solve(formula, cfg, x0, hover, t_call, sizes, coarse)
-                if isinstance(step, PlanResult):
-                    return step
-                if step.outcome in (Outcome.OPTIMAL, Outcome.FEASIBLE):
-                    out, refined = step, True
-                else:
-                    note = f" (the coarse-to-fine shortcut found none: {step.outcome.value})"
+                out = self._solve(formula, cfg, x0, hover, deadline, timing, coarse)
+                if out.outcome in (Outcome.OPTIMAL, Outcome.FEASIBLE, Outcome.BUILD_FAILED):
+                    return _Attempt(out, hover, refined=out.outcome is not Outcome.BUILD_FAILED)
+                note = f" (the coarse-to-fine shortcut found none: {out.outcome.value})"
             else:
                 note = f" (coarse plan: {coarse.status.value})"
-        if out is None:
-            loops = {"auto": (True, False), "hover": (True,), "free": (False,)}[cfg.loop]
-            for hover in loops:
-                out = self._solve(formula, cfg, x0, hover, t_call, sizes)
-                if isinstance(out, PlanResult):
-                    return out
-                if out.outcome is not Outcome.INFEASIBLE:
-                    break
-        loop_kind = "hover at the end" if hover else "loop chosen by the solver"
+        loops = {"auto": (True, False), "hover": (True,), "free": (False,)}[cfg.loop]
+        for hover in loops:
+            out = self._solve(formula, cfg, x0, hover, deadline, timing)
+            if out.outcome is not Outcome.INFEASIBLE:
+                break
+        return _Attempt(out, hover, note=note)
+
+    def _solve(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, deadline: float,
+               timing: Timing, coarse: Optional[PlanResult] = None):
+        """Build and solve one MILP (restricted to ``coarse``'s schedule when given) → SolveOutcome."""
+        from .encoding import build  # casadi only from here on
+        from .solve import Outcome, SolveOutcome, solve
+
+        if deadline - time.perf_counter() <= 0:
+            return SolveOutcome(Outcome.TIMEOUT, "no time left to build the MILP", 0.0)
+        try:
+            with timing.stage("build"):
+                model = build(formula, self.world, cfg, x0, hover=hover, dynamics=self.dynamics)
+                if coarse is not None:
+                    restrict_to_schedule(model, coarse, self.world, cfg)
+        except Exception as e:  # noqa: BLE001
+            return SolveOutcome(Outcome.BUILD_FAILED, f"could not build the MILP: {e}", 0.0)
+        sizes = dict(num_binaries=model.num_binaries, num_variables=int(model.opti.nx),
+                     num_constraints=int(model.opti.ng))
+        left = deadline - time.perf_counter()
+        if left <= 0:
+            return SolveOutcome(Outcome.TIMEOUT, "the time limit ran out while building the MILP", 0.0, sizes=sizes)
+        with timing.stage("solve"):
+            out = solve(model, cfg, left)
+        out.sizes = sizes
+        if coarse is not None:
+            out.dual_bound = math.nan  # a bound of the restricted model, not of the problem
+        return out
+
+    def _finish(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, attempt: _Attempt, timing: Timing,
+                result, t_call: float) -> PlanResult:
+        """Status from the outcome, verification, certified gap."""
+        from .solve import Outcome
+
+        out, hover, note = attempt.out, attempt.hover, attempt.note
+        sizes = out.sizes
         if out.outcome is Outcome.INFEASIBLE:
             return result(PlanStatus.INFEASIBLE, f"no trajectory of {cfg.horizon} steps x {cfg.dt:g} s satisfies it "
                           f"(regions closed, outside counting {cfg.margin:g} m away) within the speed and "
                           f"acceleration limits ({cfg.solver} proved the MILP infeasible){note}", **sizes)
         if out.outcome is Outcome.TIMEOUT:
-            return result(PlanStatus.TIMEOUT, f"no plan found within the time limit of {cfg.time_limit:g} s{note}",
-                          **sizes)
-        if out.outcome is Outcome.FAILED:
-            return result(PlanStatus.ERROR, out.message, **sizes)
+            return result(PlanStatus.TIMEOUT, f"no plan found within the time limit of {cfg.time_limit:g} s: "
+                          f"{out.message} (time: {timing.where(time.perf_counter() - t_call)}){note}", **sizes)
+        if out.outcome in (Outcome.FAILED, Outcome.BUILD_FAILED):
+            kind = ErrorKind.BUILD_FAILED if out.outcome is Outcome.BUILD_FAILED else ErrorKind.SOLVER_FAILED
+            return result(PlanStatus.ERROR, out.message, error_kind=kind, **sizes)
         states, inputs = out.X.T.copy(), out.U.T.copy()
         loop = int(np.argmax(out.lam))
-        violations = verify_plan(formula, self.world, cfg, states, inputs, loop, x0)
+        with timing.stage("verify"):
+            violations = verify_plan(formula, self.world, cfg, states, inputs, loop, x0, self.dynamics)
         plan = dict(times=np.arange(cfg.horizon + 1) * cfg.dt, states=states, inputs=inputs, loop_index=loop,
                     objective=out.objective, violations=violations, verified=not violations, **sizes)
         if violations:
-            return result(PlanStatus.ERROR, "the solver's plan failed verification: " + "; ".join(violations), **plan)
-        if refined:
-            status, why = self._certify(formula, cfg, x0, hover, out.objective)
+            return result(PlanStatus.ERROR, "the solver's plan failed verification: " + "; ".join(violations),
+                          error_kind=ErrorKind.VERIFICATION_FAILED, **plan)
+        lb = self._lower_bound(formula, cfg, x0, hover, out)
+        loop_kind = "hover at the end" if hover else "loop chosen by the solver"
+        if attempt.refined:
+            status, why = self._certify(out.objective, lb, cfg)
         else:
             status = PlanStatus.OPTIMAL if out.outcome is Outcome.OPTIMAL else PlanStatus.FEASIBLE
             why = (f"optimal within the {cfg.mip_gap:g} MIP gap" if status is PlanStatus.OPTIMAL
                    else f"best plan at the solver's limit, not proven optimal: {out.message}")
-        return result(status, f"plan found and verified ({why}; {loop_kind})", **plan)
+        return result(status, f"plan found and verified ({why}; {loop_kind})", lower_bound=lb, **plan)
 
-    def _solve(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, t_call: float,
-               sizes: dict, coarse: Optional[PlanResult] = None):
-        """Build and solve one MILP (restricted to ``coarse``'s schedule when given); updates ``sizes``.
+    def _lower_bound(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, out) -> float:
+        """The best proven bound: the solver's (full models only) or the geometric effort bound.
 
-        Returns the solver's outcome, or a finished PlanResult (ERROR/TIMEOUT) when it cannot run."""
-        from .encoding import build  # casadi only from here on
-        from .solve import solve
-
-        def fail(status: PlanStatus, reason: str) -> PlanResult:
-            return PlanResult(status, reason, formula=print_infix(formula), horizon=cfg.horizon, dt=cfg.dt, **sizes)
-
-        try:
-            model = build(formula, self.world, cfg, x0, hover=hover)
-            if coarse is not None:
-                restrict_to_schedule(model, coarse, self.world, cfg)
-        except Exception as e:  # noqa: BLE001
-            return fail(PlanStatus.ERROR, f"could not build the MILP: {e}")
-        sizes.update(build_time=sizes.get("build_time", 0.0) + model_time(t_call, sizes),
-                     num_binaries=model.num_binaries, num_variables=int(model.opti.nx),
-                     num_constraints=int(model.opti.ng), solve_time=sizes.get("solve_time", 0.0))
-        left = cfg.time_limit - (time.perf_counter() - t_call)
-        if left <= 0:
-            return fail(PlanStatus.TIMEOUT, f"time limit {cfg.time_limit:g} s spent building the model")
-        out = solve(model, cfg, left)
-        sizes["solve_time"] += out.solve_time
-        return out
-
-    def _certify(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool,
-                 objective: float) -> tuple[PlanStatus, str]:
-        """Status of a coarse-to-fine plan: OPTIMAL only when a valid lower bound proves the gap."""
-        lb = 0.0
+        The effort bound holds for hover-terminated plans from rest; with ``loop: auto`` a hover
+        plan is tried first, so it bounds the hover problem the plan solves."""
+        lb = out.dual_bound if math.isfinite(out.dual_bound) else 0.0
         if hover and not np.any(x0[6:]):
             from .bounds import effort_lower_bound
 
-            lb = effort_lower_bound(formula, self.world, x0[:3], cfg.horizon, cfg.dt)
+            lb = max(lb, effort_lower_bound(formula, self.world, x0[:3], cfg.horizon, cfg.dt))
+        return lb if lb > 0 else math.nan
+
+    @staticmethod
+    def _certify(objective: float, lb: float, cfg: PlannerConfig) -> tuple[PlanStatus, str]:
+        """Status of a coarse-to-fine plan: OPTIMAL only when a valid lower bound proves the gap."""
         if lb > 0 and objective <= lb * (1 + cfg.mip_gap):
             return PlanStatus.OPTIMAL, (f"coarse-to-fine schedule; within {100 * (objective / lb - 1):.0f}% of a "
                                         f"proven lower bound, inside the {cfg.mip_gap:g} MIP gap")
         gap = f", {100 * (objective / lb - 1):.0f}% above a proven lower bound" if lb > 0 else ""
         return PlanStatus.FEASIBLE, f"coarse-to-fine schedule, not proven optimal{gap}"
-
-    def _start_problem(self, x0: np.ndarray, cfg: PlannerConfig) -> str:
-        p = x0[POS]
-        if not self.world.in_bounds(p):
-            return f"start {p.tolist()} is outside the map bounds {self.world.lower.tolist()}..{self.world.upper.tolist()}"
-        hit = self.world.in_obstacle(p)
-        if hit:
-            return f"start {p.tolist()} is inside obstacle {hit}"
-        if np.abs(x0[VEL]).max() > cfg.max_velocity or np.abs(x0[3:6]).max() > cfg.max_attitude:
-            return "start velocity or attitude exceeds the configured limits"
-        return ""

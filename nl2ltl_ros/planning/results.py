@@ -10,7 +10,10 @@ from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass, field
+import time
+from contextlib import contextmanager
+from dataclasses import asdict, dataclass, field
+from typing import Optional
 
 import numpy as np
 
@@ -25,6 +28,56 @@ class PlanStatus(enum.Enum):
     @property
     def ok(self) -> bool:
         return self in (PlanStatus.OPTIMAL, PlanStatus.FEASIBLE)
+
+
+class ErrorKind(enum.Enum):
+    """Why a call ended in ERROR: the first four are the caller's request, the rest ours."""
+
+    MALFORMED_FORMULA = "malformed_formula"
+    NOT_A_FORMULA = "not_a_formula"
+    UNKNOWN_ATOM = "unknown_atom"
+    BAD_START = "bad_start"
+    BUILD_FAILED = "build_failed"
+    SOLVER_FAILED = "solver_failed"
+    VERIFICATION_FAILED = "verification_failed"
+
+    @property
+    def is_request_error(self) -> bool:
+        return self in (ErrorKind.MALFORMED_FORMULA, ErrorKind.NOT_A_FORMULA, ErrorKind.UNKNOWN_ATOM,
+                        ErrorKind.BAD_START)
+
+
+@dataclass
+class Timing:
+    """Wall seconds per stage of one call; ``coarse`` is the whole coarse-to-fine pre-plan."""
+
+    parse: float = 0.0
+    precheck: float = 0.0
+    coarse: float = 0.0
+    build: float = 0.0
+    solve: float = 0.0
+    verify: float = 0.0
+    total: float = 0.0
+
+    @contextmanager
+    def stage(self, name: str):
+        t0 = time.perf_counter()
+        try:
+            yield
+        finally:
+            setattr(self, name, getattr(self, name) + time.perf_counter() - t0)
+
+    def where(self, elapsed: Optional[float] = None) -> str:
+        """Where the time went, e.g. ``3.00 s coarse plan, 0.40 s building the MILP, 6.60 s in the
+        solver``; with ``elapsed`` (the call's wall time so far) the rest is named too."""
+        parts = [(self.parse, "parsing"), (self.precheck, "pre-checks"), (self.coarse, "coarse plan"),
+                 (self.build, "building the MILP"), (self.solve, "in the solver"), (self.verify, "verifying")]
+        if elapsed is not None:
+            parts.append((elapsed - sum(t for t, _ in parts), "elsewhere (loading the solver, bookkeeping)"))
+        return ", ".join(f"{t:.2f} s {what}" for t, what in parts if t >= 0.005) or "under 5 ms"
+
+    def to_dict(self) -> dict:
+        return asdict(self)
 
 
 def _empty(*shape: int) -> np.ndarray:
@@ -52,10 +105,20 @@ class PlanResult:
     violations: list = field(default_factory=list)
     horizon: int = 0
     dt: float = 0.0
+    error_kind: Optional[ErrorKind] = None  # set exactly when status is ERROR
+    timing: Timing = field(default_factory=Timing)
+    lower_bound: float = math.nan  # a proven lower bound on the objective (effort bound or solver's dual bound)
 
     @property
     def ok(self) -> bool:
         return self.status.ok
+
+    @property
+    def certified_gap(self) -> float:
+        """``objective / lower_bound - 1`` (NaN without a plan or a positive bound)."""
+        if not self.ok or not self.lower_bound > 0 or not math.isfinite(self.objective):
+            return math.nan
+        return max(self.objective / self.lower_bound - 1.0, 0.0)
 
     @property
     def positions(self) -> np.ndarray:
@@ -97,6 +160,9 @@ class PlanResult:
             "num_binaries": self.num_binaries,
             "num_variables": self.num_variables,
             "num_constraints": self.num_constraints,
+            "error_kind": self.error_kind.value if self.error_kind else None,
+            "timing": self.timing.to_dict(),
+            "lower_bound": num(float(self.lower_bound)),
             "verified": self.verified,
             "violations": list(self.violations),
             "times": np.asarray(self.times).tolist(),

@@ -26,12 +26,15 @@ class Outcome(enum.Enum):
     OPTIMAL = "optimal"
     FEASIBLE = "feasible"  # incumbent at a time or solution limit
     INFEASIBLE = "infeasible"
-    TIMEOUT = "timeout"  # no incumbent at the time limit
-    FAILED = "failed"
+    TIMEOUT = "timeout"  # no incumbent at the time limit (or no time left to run)
+    FAILED = "failed"  # the solver could not run or returned nonsense
+    BUILD_FAILED = "build_failed"  # the model could not be built
 
 
 @dataclass
 class SolveOutcome:
+    """The one result type of a solve attempt (the planner maps it to a :class:`PlanStatus`)."""
+
     outcome: Outcome
     message: str
     solve_time: float
@@ -39,6 +42,8 @@ class SolveOutcome:
     U: np.ndarray = field(default_factory=lambda: np.zeros((6, 0)))
     lam: np.ndarray = field(default_factory=lambda: np.zeros(0))
     objective: float = float("nan")
+    dual_bound: float = float("nan")  # the solver's proven bound on this model's optimum
+    sizes: dict = field(default_factory=dict)  # num_binaries, num_variables, num_constraints of the model
 
 
 def solver_options(cfg: PlannerConfig, time_limit: float, solution_limit: int = 0) -> dict:
@@ -73,20 +78,18 @@ def _load_plugin(name: str) -> None:
 
 
 def _run(model: Model, cfg: PlannerConfig, time_limit: float, solution_limit: int):
-    """One solver call → (outcome, status text, wall time, value getter or None)."""
+    """One solver call → (outcome, status text, stats, value getter or None)."""
     opti = model.opti
-    t0 = time.perf_counter()
     try:
         _load_plugin(cfg.solver)
         opti.solver(cfg.solver, solver_options(cfg, time_limit, solution_limit))
     except Exception as e:  # noqa: BLE001 - plugin load failures, licence errors
-        return Outcome.FAILED, f"{cfg.solver} unavailable: {str(e).strip().splitlines()[-1]}", 0.0, None
+        return Outcome.FAILED, f"{cfg.solver} unavailable: {str(e).strip().splitlines()[-1]}", {}, None
     try:
         sol = opti.solve()
         value = sol.value
     except Exception:  # noqa: BLE001 - CasADi raises on any non-optimal return
         value = opti.debug.value
-    elapsed = time.perf_counter() - t0
     try:
         stats = opti.stats()
     except Exception:  # noqa: BLE001
@@ -99,13 +102,13 @@ def _run(model: Model, cfg: PlannerConfig, time_limit: float, solution_limit: in
     if not has_primal and "primal_solution_status" not in stats and value is not None:
         has_primal = _satisfies_constraints(model, value)  # cbc reports no solution status
     if ("infeasible" in low or "not feasible" in low) and "unbounded" not in low:
-        return Outcome.INFEASIBLE, status, elapsed, None
+        return Outcome.INFEASIBLE, status, stats, None
     if low == "optimal" or (stats.get("success") and "limit" not in low) or "stopped on gap" in low \
             or low == "finished (optimal)":
-        return Outcome.OPTIMAL, status, elapsed, value
+        return Outcome.OPTIMAL, status, stats, value
     if "limit" in low or "stopped on time" in low:
-        return (Outcome.FEASIBLE, status, elapsed, value) if has_primal else (Outcome.TIMEOUT, status, elapsed, None)
-    return Outcome.FAILED, f"{cfg.solver}: {status or 'unknown solver status'}", elapsed, None
+        return (Outcome.FEASIBLE, status, stats, value) if has_primal else (Outcome.TIMEOUT, status, stats, None)
+    return Outcome.FAILED, f"{cfg.solver}: {status or 'unknown solver status'}", stats, None
 
 
 def _satisfies_constraints(model: Model, value, tol: float = 1e-5) -> bool:
@@ -126,7 +129,8 @@ def _satisfies_constraints(model: Model, value, tol: float = 1e-5) -> bool:
 def solve(model: Model, cfg: PlannerConfig, time_limit: float) -> SolveOutcome:
     """Solve ``model`` within ``time_limit`` seconds (never raises for solver trouble)."""
     t0 = time.perf_counter()
-    outcome, status, _, value = _run(model, cfg, time_limit, int(cfg.max_improving_solutions))
+    outcome, status, stats, value = _run(model, cfg, time_limit, int(cfg.max_improving_solutions))
+    bound = float(stats.get("mip_dual_bound", float("nan")) or float("nan"))
     if value is None:
         return SolveOutcome(outcome, status, time.perf_counter() - t0)
     vals = [np.round(np.asarray(value(v), float)) for v in model.discrete]
@@ -142,4 +146,4 @@ def solve(model: Model, cfg: PlannerConfig, time_limit: float) -> SolveOutcome:
     U = np.atleast_2d(np.asarray(value(model.U), float))
     lam = np.asarray(value(model.lam), float).reshape(-1)
     obj = float(value(model.objective))
-    return SolveOutcome(outcome, status, time.perf_counter() - t0, X, U, lam, obj)
+    return SolveOutcome(outcome, status, time.perf_counter() - t0, X, U, lam, obj, bound)

@@ -7,6 +7,7 @@ Nothing here uses the MILP encoding.  Given knots ``states (T+1, 12)``,
 * limits on v, θ, θ̇, u at the knots and on the densely re-sampled path
   (``S`` samples per step from the closed-form ZOH solution), map bounds and
   obstacles on the dense path;
+* regions are closed (``world.BOUNDARY_TOL``): a sample on a face two regions share is in both;
 * the formula on the **knot trace** ``w_k = valuation(p_k)``, ``k = 0..T-1``,
   with lasso semantics (loop start ``l``), by :func:`nl2ltl_ros.ltl.trace.evaluate`;
 * the formula on the **dense trace** (``T·S`` samples, loop start ``l·S``).  For
@@ -25,7 +26,7 @@ from ..ltl.ast import Formula, Unary, subformulas
 from ..ltl.grammar import Op
 from ..ltl.trace import evaluate
 from .config import PlannerConfig
-from .dynamics import ATT, POS, RATE, VEL, discretize, sample
+from .dynamics import ATT, DOUBLE_INTEGRATOR, POS, RATE, VEL
 from .world import World
 
 TOL = 1e-5
@@ -37,15 +38,15 @@ def _first_bad(values: np.ndarray, limit: float) -> int:
 
 
 def verify_plan(formula: Formula, world: World, cfg: PlannerConfig, states: np.ndarray,
-                inputs: np.ndarray, loop_index: int, x0: np.ndarray) -> list[str]:
-    """All violations found (empty list = the plan is correct)."""
+                inputs: np.ndarray, loop_index: int, x0: np.ndarray, dynamics=DOUBLE_INTEGRATOR) -> list[str]:
+    """All violations found (empty list = the plan is correct) under the motion model ``dynamics``."""
     out: list[str] = []
     states, inputs = np.asarray(states, float), np.asarray(inputs, float)
     T = inputs.shape[0]
     if states.shape != (T + 1, 12) or inputs.shape != (T, 6) or not 0 <= loop_index < T:
         return [f"malformed plan: states {states.shape}, inputs {inputs.shape}, loop {loop_index}"]
     dt = cfg.dt
-    a, b = discretize(dt)
+    a, b = dynamics.discretize(dt)
     scale = 1.0 + np.abs(states).max()
     if np.abs(states[0] - x0).max() > TOL * scale:
         out.append("dynamics: the plan does not start at the start state")
@@ -55,7 +56,7 @@ def verify_plan(formula: Formula, world: World, cfg: PlannerConfig, states: np.n
                    f"(residual {resid.max():.2e})")
     if np.abs(states[T] - states[loop_index]).max() > 1e-4 * scale:
         out.append(f"lasso: x_T != x_l for l={loop_index}")
-    times, dense = sample(states, inputs, dt, cfg.dense_samples)
+    times, dense = dynamics.sample(states, inputs, dt, cfg.dense_samples)
     for name, sl, lim, arr in (("velocity", VEL, cfg.max_velocity, dense),
                                ("attitude", ATT, cfg.max_attitude, dense),
                                ("attitude rate", RATE, cfg.max_attitude_rate, dense),
