@@ -13,7 +13,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--model-dir", type=Path, default=None,
                    help="use this trained model instead of the cached embedded one")
     p.add_argument("--max-minutes", type=float, default=None,
-                   help="training budget on first run (default 9; a quick try: 2)")
+                   help="training time cap on first run (default none: train to the step budget; a quick try: 2)")
     p.add_argument("--max-steps", type=int, default=None, help="training steps cap on first run")
     p.add_argument("--retrain", action="store_true", help="train again even if a cached model exists")
     p.add_argument("--rrd", type=Path, default=Path("nl2ltl_demo.rrd"),

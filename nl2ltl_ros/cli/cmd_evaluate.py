@@ -26,7 +26,8 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         m = evaluate_model(args.model, args.data, decoding=args.decoding, top_k=args.top_k,
-                           beam_size=args.beam_size, limit=args.limit)
+                           beam_size=args.beam_size, limit=args.limit, num_threads=args.threads,
+                           batch_size=args.batch_size)
     except ModelLoadError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1

@@ -17,11 +17,17 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--base-model", default="embedded", help="'embedded' (MiniLM, offline), a model folder or a hub id")
     p.add_argument("--labels", choices=["raw", "canonical"], default="raw", help="decoder target syntax")
     g = p.add_mutually_exclusive_group()
-    g.add_argument("--max-steps", type=int, default=None, help="optimizer steps (overrides --epochs)")
-    g.add_argument("--epochs", type=float, default=None, help="passes over the corpus (default 10)")
+    g.add_argument("--max-steps", type=int, default=None,
+                   help="step ceiling (default: derived from the corpus size; training stops earlier when "
+                        "validation exact match stops improving)")
+    g.add_argument("--epochs", type=float, default=None, help="step ceiling as passes over the corpus")
+    p.add_argument("--validation-fraction", type=float, default=0.1,
+                   help="share of the training corpus held out (stratified by formula) to pick the best "
+                        "checkpoint and stop early; 0 = no validation, train the whole ceiling")
+    p.add_argument("--patience", type=int, default=4, help="evaluations without a new best before stopping")
     p.add_argument("--max-minutes", type=float, default=None, help="stop cleanly after this much training time")
     p.add_argument("--batch-size", type=int, default=32)
-    p.add_argument("--lr", type=float, default=None, help="learning rate (default 1e-4)")
+    p.add_argument("--lr", type=float, default=None, help="learning rate (default 1.5e-4)")
     p.add_argument("--decoder-layers", type=int, default=2, help="embedded model: decoder depth (1-6)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--threads", type=int, default=None, help="torch CPU threads (1 is best on a busy machine)")
@@ -35,7 +41,7 @@ def run(args: argparse.Namespace) -> int:
     cfg = TrainConfig(domain=args.domain, train_file=args.train, out_dir=args.out, base_model=args.base_model,
                       labels=args.labels, max_steps=args.max_steps, max_minutes=args.max_minutes,
                       batch_size=args.batch_size, decoder_layers=args.decoder_layers, seed=args.seed, num_threads=args.threads,
-                      progress=not args.quiet)
+                      validation_fraction=args.validation_fraction, patience=args.patience, progress=not args.quiet)
     if args.epochs is not None:
         cfg.epochs = args.epochs
     if args.lr is not None:
@@ -48,7 +54,9 @@ def run(args: argparse.Namespace) -> int:
     except ModelLoadError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1
+    v = res.manifest.training.get("validation") or {}
     print(json.dumps({"status": res.status.value, "model_dir": str(res.model_dir), "steps": res.steps,
+                      "best_step": res.manifest.training.get("best_step"), "validation_exact": v.get("best_exact"),
                       "epochs": round(res.epochs, 2), "seconds": round(res.seconds, 1),
                       "final_loss": res.final_loss, "examples": res.examples}, indent=2))
     return 0

@@ -15,6 +15,9 @@ def add_decoding_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--decoding", choices=["trie", "grammar", "none"], default="trie")
     p.add_argument("--top-k", type=int, default=5)
     p.add_argument("--beam-size", type=int, default=None, help="default: max(top-k, 1)")
+    p.add_argument("--threads", type=int, default=1,
+                   help="torch CPU threads (default 1: fastest on a busy machine; 2+ only on idle cores)")
+    p.add_argument("--batch-size", type=int, default=32, help="commands per batched forward pass (--input, evaluate)")
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -34,7 +37,8 @@ def run(args: argparse.Namespace) -> int:
         return 2
     try:
         cfg = TranslatorConfig(decoding=args.decoding, top_k=args.top_k, beam_size=args.beam_size or args.top_k,
-                               confidence_threshold=args.threshold).validate()
+                               confidence_threshold=args.threshold, num_threads=args.threads,
+                               batch_size=args.batch_size).validate()
         tr = Translator.load(args.model, cfg)
         texts = [args.text] if args.input is None else [str(r.get("natural", "")) for r in read_jsonl(args.input)]
     except ModelLoadError as e:

@@ -43,8 +43,20 @@ def _allowed_mask(constraint: TokenConstraint, prefixes: list[tuple], vocab: int
 def greedy_batch(lean, tokenizer, codec: LabelCodec, texts: list[str], *, constraint: Optional[TokenConstraint],
                  max_new_tokens: int, max_source_tokens: int) -> list[Beams]:
     """Beam 1 for every command: per command [(token ids up to and including EOS, log-probability)]."""
-    n = len(texts)
     state = _encode(lean, tokenizer, texts, max_source_tokens, 1)
+    return [[row] for row in _greedy_rows(lean, state, len(texts), codec, constraint, max_new_tokens)]
+
+
+@torch.inference_mode()
+def greedy_ids(lean, input_ids: torch.Tensor, attention_mask: torch.Tensor, codec: LabelCodec,
+               max_new_tokens: int) -> list[list[int]]:
+    """Unconstrained greedy token ids of already tokenized rows (the training loop's validation)."""
+    state = lean.start_batch(input_ids, attention_mask, 1)
+    return [ids for ids, _ in _greedy_rows(lean, state, len(input_ids), codec, None, max_new_tokens)]
+
+
+def _greedy_rows(lean, state, n: int, codec: LabelCodec, constraint: Optional[TokenConstraint],
+                 max_new_tokens: int) -> list[tuple[list[int], float]]:
     outs: list[list[int]] = [[] for _ in range(n)]
     scores = [0.0] * n
     live = list(range(n))                     # command of each decoder row
@@ -68,7 +80,7 @@ def greedy_batch(lean, tokenizer, codec: LabelCodec, texts: list[str], *, constr
             state.reorder(rows)
         live = [live[r] for r in keep]
         tokens = picked.index_select(0, rows)
-    return [[(outs[c], scores[c])] for c in range(n)]
+    return list(zip(outs, scores))
 
 
 @torch.inference_mode()

@@ -55,7 +55,7 @@ class TrainConfig:
     max_minutes: Optional[float] = None  # wall-clock budget; training stops cleanly when spent
     seed: int = 0
     batch_size: int = 32
-    learning_rate: float = 1e-4
+    learning_rate: float = 1.5e-4  # what every Table I model used
     warmup_ratio: float = 0.05
     weight_decay: float = 0.01
     max_source_tokens: int = 64

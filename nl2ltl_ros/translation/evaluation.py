@@ -21,12 +21,13 @@ from .translator import Translator
 
 def evaluate_model(model_dir, data_file, decoding: str = "trie", top_k: int = 5, beam_size: Optional[int] = None,
                    batch_size: int = 32, limit: Optional[int] = None, progress: bool = True,
-                   translator: Optional[Translator] = None) -> dict:
+                   translator: Optional[Translator] = None, num_threads: Optional[int] = 1) -> dict:
     """Metrics as a JSON-ready dict (fractions in [0, 1])."""
     from tqdm import tqdm
 
     beam = beam_size or max(top_k, 1)
-    tr = translator or Translator.load(model_dir, TranslatorConfig(decoding=decoding, top_k=top_k, beam_size=beam))
+    tr = translator or Translator.load(model_dir, TranslatorConfig(decoding=decoding, top_k=top_k, beam_size=beam,
+                                                                   num_threads=num_threads, batch_size=batch_size))
     dom = tr.domain
     examples = load_examples(Path(data_file), dom)[: limit or None]
     exact = semantic = topk = parsed = 0
@@ -35,8 +36,9 @@ def evaluate_model(model_dir, data_file, decoding: str = "trie", top_k: int = 5,
     equiv_cache: dict = {}
     t0 = time.perf_counter()
     bar = tqdm(total=len(examples), desc=f"evaluate {dom.name}/{decoding}", unit="cmd", disable=not progress)
-    for lo in range(0, len(examples), batch_size):
-        chunk = examples[lo : lo + batch_size]
+    block = 8 * batch_size  # translate_batch sorts each block by length: little padding, a live progress bar
+    for lo in range(0, len(examples), block):
+        chunk = examples[lo : lo + block]
         for ex, r in zip(chunk, tr.translate_batch([e.natural for e in chunk], batch_size=batch_size)):
             s = dom.structure_of(ex.formula)
             row = per[s.name if s else "(outside the formula set)"]

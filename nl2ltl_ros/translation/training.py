@@ -1,9 +1,11 @@
 """Fine-tuning (paper §IV-B1) with the Hugging Face ``Trainer``.
 
-The ``Trainer`` is used as is, so ``accelerate launch`` / ``torchrun`` spread a
-run over several GPUs without new code; on a CPU it runs single-process.  A
-callback enforces ``max_minutes`` so callers with a wall-clock budget (the demo)
-get a usable model when time is up instead of a killed job.
+The ``Trainer`` is used as is.  The budget sets itself (see :mod:`.validation`):
+a stratified validation split of the training corpus is scored during
+training, the best checkpoint is kept and training stops when it stops
+improving, within a step ceiling derived from the corpus size.  A callback
+enforces the optional ``max_minutes`` so a caller with a wall-clock limit gets
+a usable model when time is up instead of a killed job.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ import shutil
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Optional
+from typing import Optional, Sequence
 
 from ..domain import load_domain
 from .base_models import build_embedded, load_seq2seq, subword_codec
@@ -23,11 +25,13 @@ from .config import EMBEDDED, LabelType, TrainConfig
 from .label_codec import label_vocabulary
 from .manifest import Manifest, file_sha256
 from .data import NUMBER_WORDS, load_examples, normalize_command
+from .validation import Budget, ValidationHistory, auto_budget, exact_and_loss, make_callback, split_validation
 
 
 class TrainStatus(str, enum.Enum):
     COMPLETED = "completed"          # ran the requested epochs/steps
     TIME_BUDGET = "time_budget"      # stopped early at max_minutes
+    EARLY_STOPPED = "early_stopped"  # validation exact match stopped improving
 
 
 @dataclass
@@ -78,8 +82,23 @@ def _time_budget_callback(max_minutes: Optional[float]):
     return TimeBudget()
 
 
-def train(config: TrainConfig) -> TrainResult:
-    """Fine-tune a translator; raises ValueError on bad input, ModelLoadError on a bad base model."""
+def _encode_rows(examples, tokenizer, codec, domain, syntax, scheme, max_source_tokens) -> list[dict]:
+    return [{"input_ids": tokenizer(normalize_command(ex.natural, scheme), truncation=True,
+                                    max_length=max_source_tokens)["input_ids"],
+             "labels": codec.encode(domain.print(ex.formula, syntax))} for ex in examples]
+
+
+def _budget(cfg: TrainConfig, n_train: int) -> Budget:
+    """The step budget: max_steps, else epochs, else derived from the corpus size."""
+    if cfg.max_steps is None and cfg.epochs is None:
+        return auto_budget(n_train, cfg.batch_size)
+    total = cfg.max_steps or math.ceil(math.ceil(n_train / cfg.batch_size) * cfg.epochs)
+    return Budget(floor=max(1, total // 3), ceiling=total, eval_every=max(5, total // 20))
+
+
+def train(config: TrainConfig, callbacks: Sequence = ()) -> TrainResult:
+    """Fine-tune a translator; raises ValueError on bad input, ModelLoadError on a bad base model.
+    ``callbacks`` are extra ``TrainerCallback`` objects (e.g. for a benchmark's own monitoring)."""
     import torch
     from transformers import Trainer, TrainingArguments
 
@@ -101,29 +120,38 @@ def train(config: TrainConfig) -> TrainResult:
         codec = subword_codec(model, tokenizer, words)
 
     scheme = NUMBER_WORDS if cfg.normalize_numbers else ""
-    encoded = []
-    for ex in examples:
-        src = tokenizer(normalize_command(ex.natural, scheme), truncation=True, max_length=cfg.max_source_tokens)["input_ids"]
-        encoded.append({"input_ids": src, "labels": codec.encode(domain.print(ex.formula, syntax))})
+    train_rows, val_rows = split_validation(examples, cfg.validation_fraction, cfg.max_validation_rows, cfg.seed)
+    encoded = _encode_rows(train_rows, tokenizer, codec, domain, syntax, scheme, cfg.max_source_tokens)
+    val = _encode_rows(val_rows, tokenizer, codec, domain, syntax, scheme, cfg.max_source_tokens)
     max_label = max(len(codec.encode(domain.print(f, syntax))) for f in domain.formulas)
+    budget = _budget(cfg, len(encoded))
 
     scratch = Path(cfg.out_dir) / "_trainer"
-    steps_per_epoch = math.ceil(len(encoded) / cfg.batch_size)
-    total = cfg.max_steps or math.ceil(steps_per_epoch * cfg.epochs)
     args = TrainingArguments(
         output_dir=str(scratch), per_device_train_batch_size=cfg.batch_size,
-        num_train_epochs=cfg.epochs, max_steps=cfg.max_steps or -1, learning_rate=cfg.learning_rate,
-        warmup_steps=int(cfg.warmup_ratio * total), weight_decay=cfg.weight_decay,
+        max_steps=budget.ceiling, learning_rate=cfg.learning_rate,
+        warmup_steps=int(cfg.warmup_ratio * budget.ceiling), weight_decay=cfg.weight_decay,
         lr_scheduler_type="linear", logging_steps=cfg.logging_steps, save_strategy="no",
         report_to=[], disable_tqdm=not cfg.progress, seed=cfg.seed, dataloader_num_workers=0,
-        remove_unused_columns=False,
+        remove_unused_columns=False, train_sampling_strategy="group_by_length",  # similar lengths: less padding
     )
-    budget = _time_budget_callback(cfg.max_minutes)
+    time_budget = _time_budget_callback(cfg.max_minutes)
+    history, best = ValidationHistory(), {}
+    extra = list(callbacks)
+    if val:
+        def keep_best(step):  # a copy of the weights, restored after training
+            best["state"] = {k: v.detach().clone() for k, v in model.state_dict().items()}
+
+        scorer = lambda: exact_and_loss(model, tokenizer, [r["input_ids"] for r in val],  # noqa: E731
+                                        [r["labels"] for r in val], codec, max_label + 1)
+        extra.append(make_callback(scorer, budget, cfg.patience, history, keep_best))
     trainer = Trainer(model=model, args=args, train_dataset=encoded, data_collator=_Batches(tokenizer.pad_token_id),
-                      callbacks=[budget])
+                      callbacks=[time_budget] + extra)
     t0 = time.monotonic()
     out = trainer.train()
     seconds = time.monotonic() - t0
+    if best:
+        model.load_state_dict(best["state"])
 
     cfg.out_dir.mkdir(parents=True, exist_ok=True)
     model.generation_config.max_length = max_label + 1
@@ -133,12 +161,20 @@ def train(config: TrainConfig) -> TrainResult:
         tokenizer.save_pretrained(str(cfg.out_dir))
         shutil.rmtree(scratch, ignore_errors=True)
     losses = [h["loss"] for h in trainer.state.log_history if "loss" in h]
-    status = TrainStatus.TIME_BUDGET if budget.hit else TrainStatus.COMPLETED
+    if time_budget.hit:
+        status = TrainStatus.TIME_BUDGET
+    elif history.stopped_early:
+        status = TrainStatus.EARLY_STOPPED
+    else:
+        status = TrainStatus.COMPLETED
     manifest = Manifest(
         domain=domain.name, labels=syntax, base_model=cfg.base_model, codec=codec.to_dict(),
         max_label_tokens=max_label, max_source_tokens=cfg.max_source_tokens, input_normalization=scheme,
-        data={"file": str(cfg.train_file), "sha256": file_sha256(cfg.train_file), "rows": len(examples)},
+        data={"file": Path(cfg.train_file).name, "sha256": file_sha256(cfg.train_file), "rows": len(examples),
+              "train_rows": len(train_rows), "validation_rows": len(val_rows)},
         training={"status": status.value, "steps": trainer.state.global_step,
+                  "best_step": history.best_step if val else trainer.state.global_step,
+                  "budget": asdict(budget), "validation": history.to_dict() if val else None,
                   "epochs": round(float(trainer.state.epoch or 0.0), 3), "seconds": round(seconds, 1),
                   "first_loss": losses[0] if losses else None,
                   "final_loss": losses[-1] if losses else None, "mean_loss": out.training_loss,

@@ -63,8 +63,8 @@ def test_beam_one_and_clarify_threshold(tiny_embedded):
 
 
 @pytest.mark.parametrize("bad, why", [("", "empty"), ("   ", "empty"), ("x" * 100_000, "too long"),
-                                      (b"\xff\xfego to the blue room", "UTF-8"),
-                                      (b"go \xc3\x28".decode("utf-8", errors="replace"), "undecodable")])
+                                      (bytes(range(0, 32)) * 4, "not text"), ("1234 5678 !!", "no letters"),
+                                      (b"\xff\xfe\x00\x01\x02\x03", "not text"), (12345, "must be text")])
 def test_bad_text_gives_an_error_result_not_an_exception(tiny_embedded, bad, why):
     tr = Translator.load(tiny_embedded[0], TranslatorConfig(beam_size=2, top_k=2))
     r = tr.translate(bad)

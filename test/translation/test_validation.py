@@ -1,0 +1,117 @@
+"""The self-set training budget: validation split, early stopping, best checkpoint."""
+
+from __future__ import annotations
+
+import json
+from collections import Counter
+from types import SimpleNamespace
+
+import pytest
+
+from nl2ltl_ros.domain import load_domain
+from nl2ltl_ros.translation import TrainConfig, train
+from nl2ltl_ros.translation.data import load_examples
+from nl2ltl_ros.translation.manifest import MANIFEST_NAME
+from nl2ltl_ros.translation.validation import Budget, ValidationHistory, auto_budget, make_callback, split_validation
+
+
+@pytest.fixture(scope="module")
+def grouped_corpus(datasets_dir, tmp_path_factory):
+    """The first 40 rows of drone syn-aug: 4 formulas, 7-11 paraphrases each."""
+    rows = (datasets_dir / "drone" / "syn-aug.jsonl").read_text().splitlines()[:40]
+    out = tmp_path_factory.mktemp("data") / "grouped.jsonl"
+    out.write_text("\n".join(rows) + "\n")
+    return out
+
+
+@pytest.fixture(scope="module")
+def drone_syn_aug(datasets_dir):
+    return load_examples(datasets_dir / "drone" / "syn-aug.jsonl", load_domain("drone"))
+
+
+def test_split_is_stratified_by_formula_and_disjoint(drone_syn_aug):
+    train_rows, val = split_validation(drone_syn_aug, 0.1, 10_000, seed=0)
+    assert len(train_rows) + len(val) == len(drone_syn_aug)
+    assert not {id(r) for r in train_rows} & {id(r) for r in val}
+    assert abs(len(val) - 0.1 * len(drone_syn_aug)) <= 1
+    total, held = Counter(r.formula for r in drone_syn_aug), Counter(r.formula for r in val)
+    kept = Counter(r.formula for r in train_rows)
+    assert set(kept) == set(total)  # every formula keeps training rows
+    for f, n in held.items():  # each formula's share of the validation rows is its share of the corpus
+        assert abs(n - 0.1 * total[f]) <= 1, f
+
+
+def test_split_never_holds_out_a_formula_s_only_row_and_respects_the_cap(drone_syn_aug):
+    rows = drone_syn_aug[:200]
+    singles = [f for f, n in Counter(r.formula for r in rows).items() if n == 1]
+    train_rows, val = split_validation(rows, 0.3, 25, seed=1)
+    assert len(val) == 25 and not {r.formula for r in val} & set(singles)
+    assert split_validation(rows[:1], 0.3, 25, seed=1) == (rows[:1], [])
+
+
+def test_validation_rows_come_from_the_training_file_only(tmp_path, grouped_corpus, datasets_dir):
+    """train() reads no golden data: its validation rows are rows of the training corpus."""
+    res = train(TrainConfig(domain="drone", train_file=grouped_corpus, out_dir=tmp_path / "m", max_steps=6,
+                            batch_size=8, encoder_layers=1, decoder_layers=1, validation_fraction=0.25,
+                            progress=False))
+    data = res.manifest.data
+    assert data["validation_rows"] >= 1 and data["train_rows"] + data["validation_rows"] == data["rows"]
+    corpus = {json.loads(x)["natural"] for x in grouped_corpus.read_text().splitlines() if x.strip()}
+    golden = {json.loads(x)["natural"] for x in (datasets_dir / "drone" / "golden-dev.jsonl").read_text().splitlines()}
+    _, val = split_validation(load_examples(grouped_corpus, load_domain("drone")), 0.25, 400, seed=0)
+    assert len(val) == data["validation_rows"] and {r.natural for r in val} <= corpus and not {r.natural for r in val} & golden
+
+
+def _run(scores, budget, patience):
+    """Drive the callback with a scripted sequence of (exact, loss) scores."""
+    it = iter(scores)
+    history, bests = ValidationHistory(), []
+    cb = make_callback(lambda: next(it), budget, patience, history, bests.append)
+    state, control = SimpleNamespace(global_step=0, max_steps=budget.ceiling), SimpleNamespace(should_training_stop=False)
+    for step in range(1, budget.ceiling + 1):
+        state.global_step = step
+        cb.on_step_end(None, state, control)
+        if control.should_training_stop:
+            break
+    return history, bests, state.global_step
+
+
+def test_early_stopping_triggers_after_patience_evaluations():
+    budget = Budget(floor=20, ceiling=100, eval_every=10)
+    scores = [(0.5, 1.0), (0.7, 0.9), (0.7, 0.89), (0.6, 0.8), (0.7, 0.9), (0.69, 0.5)] + [(0.9, 0.1)] * 5
+    history, bests, stopped_at = _run(scores, budget, patience=3)
+    # step 20 best (0.7); 30: same exact, loss not 2% lower; 40, 50: worse; patience 3 → stop at 50
+    assert bests == [10, 20] and history.best_step == 20 and history.stopped_early and stopped_at == 50
+
+
+def test_equal_exact_match_is_broken_by_a_lower_loss_and_the_floor_holds():
+    budget = Budget(floor=60, ceiling=100, eval_every=10)
+    history, bests, stopped_at = _run([(1.0, 1.0), (1.0, 0.5), (1.0, 0.49)] + [(1.0, 0.49)] * 10, budget, patience=1)
+    assert bests == [10, 20] and stopped_at == 60  # not before the floor
+
+
+def test_budget_grows_with_the_corpus_but_stays_bounded():
+    small, mid, big = auto_budget(50, 32), auto_budget(600, 32), auto_budget(6000, 32)
+    assert small.ceiling <= mid.ceiling <= big.ceiling <= 1200 and small.ceiling >= 150
+    assert all(b.floor < b.ceiling and b.eval_every >= 5 for b in (small, mid, big))
+
+
+def test_the_saved_model_is_the_best_checkpoint(tmp_path, grouped_corpus):
+    from nl2ltl_ros.domain import load_domain as ld
+    from nl2ltl_ros.translation import Translator
+    from nl2ltl_ros.translation.training import _encode_rows
+    from nl2ltl_ros.translation.validation import exact_and_loss
+
+    res = train(TrainConfig(domain="drone", train_file=grouped_corpus, out_dir=tmp_path / "m", max_steps=30,
+                            batch_size=8, learning_rate=2e-3, encoder_layers=1, decoder_layers=1,
+                            validation_fraction=0.25, patience=2, progress=False))
+    v = res.manifest.training["validation"]
+    assert v["points"] and res.manifest.training["best_step"] == v["best_step"] <= res.steps
+    tr = Translator.load(res.model_dir)
+    dom = ld("drone")
+    _, val = split_validation(load_examples(grouped_corpus, dom), 0.25, 400, seed=0)
+    rows = _encode_rows(val, tr.tokenizer, tr.codec, dom, "raw", "number_words", 64)
+    exact, loss = exact_and_loss(tr.model, tr.tokenizer, [r["input_ids"] for r in rows], [r["labels"] for r in rows],
+                                 tr.codec, tr.manifest.max_label_tokens + 1)
+    assert exact == pytest.approx(v["best_exact"], abs=1e-6) and loss == pytest.approx(v["best_loss"], rel=1e-3)
+    assert json.loads((res.model_dir / MANIFEST_NAME).read_text())["training"]["status"] in ("completed", "early_stopped")
