@@ -74,8 +74,7 @@ class SimNode(Node):
         if self.settings.rerun != "off":
             from ..viz import open_live
 
-            self.live = open_live(self.settings.rerun)
-            self.live.log_world(self.world)
+            self.live = open_live(self.settings.rerun, world=self.world)
         group = MutuallyExclusiveCallbackGroup()
         self._pub = self.create_publisher(Odometry, "odom", odom_qos())
         self.create_subscription(Path, "plan", self._on_path, plan_reader_qos(), callback_group=group)

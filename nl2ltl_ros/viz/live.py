@@ -44,16 +44,12 @@ class LiveTarget:
 
 def parse_setting(text: str) -> LiveTarget:
     """``off``, ``spawn``, ``connect[:URL]`` or ``save:FILE``; ValueError for anything else."""
-    s = (text or "off").strip()
-    kind, _, arg = s.partition(":")
-    kind = kind.lower()
-    if kind in ("off", "spawn") and not arg:
-        return LiveTarget(kind)
-    if kind == "connect":
-        return LiveTarget(kind, arg.strip())
-    if kind == "save" and arg.strip():
-        return LiveTarget(kind, arg.strip())
-    raise ValueError(f"rerun setting {text!r}: use off, spawn, connect:URL or save:FILE")
+    from ..flight.config import rerun_problem
+
+    if rerun_problem(text or "off"):
+        raise ValueError(rerun_problem(text))
+    kind, _, arg = (text or "off").strip().partition(":")
+    return LiveTarget(kind.lower(), arg.strip())
 
 
 def live_blueprint() -> rrb.Blueprint:
@@ -187,7 +183,12 @@ def _now() -> float:
     return time.time()
 
 
-def open_live(setting: str) -> Optional[LiveStream]:
-    """A stream for the setting (ValueError when malformed), or None for ``off``."""
+def open_live(setting: str, world: Any = None) -> Optional[LiveStream]:
+    """A stream for the setting (ValueError when malformed), or None for ``off``; logs ``world`` if given."""
     target = parse_setting(setting)
-    return None if target.kind == "off" else LiveStream(setting.strip(), target)
+    if target.kind == "off":
+        return None
+    live = LiveStream(setting.strip(), target)
+    if world is not None:
+        live.log_world(world)
+    return live
