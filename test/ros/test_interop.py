@@ -1,0 +1,157 @@
+"""Working with the rest of ROS (issue 11 §2): namespaces, `/**` params files, restarts, supervision.
+
+Real DDS on loopback; the node executables run as processes where the point is a
+process boundary (a latched bad sample and a restarted planner, exit codes,
+``bringup --processes`` under kill -9).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import pytest
+import yaml
+from std_msgs.msg import String
+
+from nl2ltl_ros.ros.bringup import Session, node_command
+from nl2ltl_ros.ros.qos import latched_qos
+
+pytestmark = [pytest.mark.ros]
+CLI = [sys.executable, "-m", "nl2ltl_ros.cli"]
+
+
+def _wildcard_params(path, **values):
+    """A params file in the shipped form: ``/**: ros__parameters: values``."""
+    path.write_text(yaml.safe_dump({"/**": {"ros__parameters": values}}))
+    return path
+
+
+def _wait(pred, timeout):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if pred():
+            return True
+        time.sleep(0.05)
+    return False
+
+
+@pytest.mark.timeout(90)
+def test_two_namespaced_robots_each_plan_with_their_own_params_file(session_factory, tmp_path):
+    robots = {"/r1": 10, "/r2": 14}
+    sessions = {ns: session_factory(namespace=ns, real_planner=True,
+                                    planner_params=str(_wildcard_params(tmp_path / f"{ns[1:]}.yaml", horizon=T,
+                                                                        time_limit=10.0)))
+                for ns, T in robots.items()}
+    assert sessions["/r1"].planner_node.get_fully_qualified_name() == "/r1/planner_node"
+    ids = {ns: s.client.send("visit the blue room") for ns, s in sessions.items()}
+    for ns, s in sessions.items():
+        a = s.client.wait(ids[ns], 60)
+        assert a.status["status"] in ("optimal", "feasible"), a.status
+        assert a.status["horizon"] == robots[ns] and len(a.path.poses) == robots[ns] + 1
+        other = ids["/r2" if ns == "/r1" else "/r1"]
+        assert other not in s.client.answers  # each robot hears only its own topics
+
+
+@pytest.mark.timeout(120)
+def test_planner_process_survives_a_latched_bad_sample_and_a_restart(tmp_path):
+    pp = _wildcard_params(tmp_path / "p.yaml", horizon=10, time_limit=5.0)
+    bad = ('{"id":"bad1","command":"c","status":"ok","ltl":"F \\ud800","canonical":"","confidence":1,'
+           '"candidates":[],"model":"","latency_ms":0,"error":null}')
+    with Session(nodes=()) as s:
+        pub = s.client.create_publisher(String, "ltl", latched_qos())
+        pub.publish(String(data=bad))  # latched: every planner that starts gets it first
+        for attempt in range(2):  # the second is the restart after kill -9
+            log = open(tmp_path / f"planner-{attempt}.log", "w+")
+            proc = subprocess.Popen(node_command("planner_node", str(pp)), stdout=log, stderr=subprocess.STDOUT)
+            try:
+                assert _wait(lambda: s.client.answers.get("bad1") and s.client.answers["bad1"].status_count > attempt,
+                             60), open(log.name).read()[-2000:]
+                assert "surrogate" in s.client.answers["bad1"].status["reason"]
+                assert proc.poll() is None, "the planner died on the latched sample"
+                ident = f"good{attempt}"
+                good = {"id": ident, "command": "c", "status": "ok", "ltl": "F(blue_room)", "canonical": "",
+                        "confidence": 1.0, "candidates": [], "model": "", "latency_ms": 0.0, "error": None}
+                pub.publish(String(data=json.dumps(good)))
+                assert _wait(lambda: s.client.answers.get(ident) and s.client.answers[ident].status, 30)
+                assert s.client.answers[ident].status["status"] in ("optimal", "feasible")
+                pub.publish(String(data=bad))  # the bad sample is the latched one again
+            finally:
+                proc.send_signal(signal.SIGKILL)
+                proc.wait(10)
+                log.close()
+
+
+@pytest.mark.timeout(120)
+@pytest.mark.parametrize("node, arg, words", [
+    ("planner_node", "horizon:=500", "horizon=500 is out of range [1, 400]"),
+    ("planner_node", "start:=[.nan, .nan, .nan]", "start=[nan, nan, nan] must be finite"),
+    ("translator_node", "beam_size:=10000", "beam_size=10000 is out of range [1, 64]"),
+])
+def test_out_of_range_parameter_exits_2_with_one_line(node, arg, words):
+    out = subprocess.run(node_command(node, "", ["-p", arg]), capture_output=True, text=True, timeout=100)
+    assert out.returncode == 2, out.stderr[-2000:]
+    lines = [ln for ln in out.stderr.splitlines() if ln.strip()]
+    assert lines == [f"{node}: error: invalid parameter: {words}"], out.stderr[-2000:]
+
+
+def test_send_refuses_text_that_is_not_utf8():
+    out = subprocess.run([os.fsencode(a) for a in CLI] + [b"send", b"caf\xe9"], capture_output=True, timeout=60)
+    assert out.returncode == 2 and b"not valid UTF-8 (byte 0xe9 at position 3)" in out.stderr
+    assert b"Traceback" not in out.stderr
+
+
+class _Lines:
+    """Collects a process's output lines in a thread (so the pipe never fills)."""
+
+    def __init__(self, proc):
+        self.lines: list[str] = []
+        self._t = threading.Thread(target=self._read, args=(proc,), daemon=True)
+        self._t.start()
+
+    def _read(self, proc):
+        for line in proc.stdout:
+            self.lines.append(line)
+
+    def find(self, words):
+        return next((ln for ln in self.lines if words in ln), None)
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(240)
+def test_bringup_processes_restarts_a_killed_child_and_keeps_the_other(tiny_model, tmp_path):
+    tp = _wildcard_params(tmp_path / "t.yaml", model_dir=str(tiny_model), confidence_threshold=0.0)
+    pp = _wildcard_params(tmp_path / "p.yaml", horizon=16, time_limit=5.0)
+    bring = subprocess.Popen(CLI + ["bringup", "--processes", "--namespace", "sup", "--translator-params", str(tp),
+                                    "--planner-params", str(pp), "--ros-args", "-p", "horizon:=12"],
+                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    out = _Lines(bring)
+    try:
+        assert _wait(lambda: out.find("started translator_node"), 30), "".join(out.lines)
+        tpid, ppid = map(int, re.findall(r"pid (\d+)", out.find("started translator_node")))
+        with Session(nodes=(), namespace="/sup") as s:
+            assert s.client.wait_for_nodes(90.0), "".join(out.lines)[-3000:]
+            os.kill(ppid, signal.SIGKILL)
+            assert _wait(lambda: out.find("restarted it as pid"), 30), "".join(out.lines)[-3000:]
+            assert _wait(lambda: s.client.count_publishers("plan_status") > 0, 60)
+            os.kill(tpid, 0)  # the translator was kept (raises if it is gone)
+        sent = subprocess.run(CLI + ["send", "go to the blue room", "--json", "--namespace", "/sup", "--timeout", "90"],
+                              capture_output=True, text=True, timeout=150)
+        assert sent.returncode in (0, 1), sent.stderr  # 1: the tiny model's formula may be infeasible
+        status = json.loads(sent.stdout.splitlines()[1])
+        assert status["horizon"] in (0, 12)  # --ros-args -p horizon:=12 reached the restarted planner
+        assert bring.poll() is None
+    finally:
+        bring.send_signal(signal.SIGINT)
+        try:
+            bring.wait(timeout=40)
+        except subprocess.TimeoutExpired:
+            bring.kill()
+            pytest.fail("bringup did not stop on Ctrl-C:\n" + "".join(out.lines)[-2000:])
+    assert bring.returncode == 0, "".join(out.lines)[-2000:]
