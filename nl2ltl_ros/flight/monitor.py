@@ -24,11 +24,11 @@ from __future__ import annotations
 
 import enum
 from dataclasses import dataclass
-from typing import Collection, Optional
+from typing import Optional
 
 import numpy as np
 
-from ..ltl import LTLSyntaxError, from_spot, parse_infix
+from ..ltl import parse_spot
 from ..ltl.ast import Atom, Binary, Constant, Formula, Unary, atoms, subformulas
 from ..ltl.grammar import Op
 from ..ltl.trace import evaluate
@@ -51,14 +51,10 @@ class MonitorState:
     time: float  # stamp of the last sample judged [s]
 
 
-def parse_formula(text: str, known_atoms: Collection[str] = ()) -> Formula:
-    """A formula in Spot syntax (``F(a & Fb)``, what plan_status carries) or our infix."""
-    try:
-        import spot
-
-        return from_spot(spot.formula(text))
-    except Exception:  # noqa: BLE001 - Spot's SyntaxError: ours gives a positioned message
-        return parse_infix(text, known_atoms=known_atoms or None)
+def parse_formula(text: str) -> Formula:
+    """A formula in Spot syntax (``F(a & Fb)``, what plan_status carries) or our infix,
+    through the LTL core's Spot bridge (LTLSyntaxError / ValueError when it is neither)."""
+    return parse_spot(text)
 
 
 def nnf(f: Formula, negate: bool = False) -> Formula:

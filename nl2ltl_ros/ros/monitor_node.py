@@ -23,7 +23,6 @@ import time
 from typing import Optional, Sequence
 
 import numpy as np
-import rclpy
 from nav_msgs.msg import Odometry
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
@@ -32,10 +31,10 @@ from std_msgs.msg import String
 from ..flight import MonitorConfig, TraceMonitor, parse_formula
 from . import messages as m
 from .odom import OdomError, odom_reader_qos, odometry_to_state
-from .params import ConfigError
+from .params import declare_config
 from .qos import latched_qos, result_reader_qos
-from .sim_node import SimNode, declare_settings
-from .spin import spin_until_shutdown
+from .sim_node import SimNode
+from .spin import run_node
 
 PLANNED = ("optimal", "feasible")
 
@@ -54,7 +53,7 @@ class MonitorNode(Node):
                  parameter_overrides=None, cli_args=None) -> None:
         super().__init__(node_name, namespace=namespace, context=context, cli_args=cli_args,
                          parameter_overrides=parameter_overrides or [])
-        self.settings: MonitorConfig = declare_settings(self, MonitorConfig)
+        self.settings: MonitorConfig = declare_config(self, MonitorConfig)
         from ..planning import load_world
 
         self.world = load_world(self.settings.world)
@@ -83,7 +82,7 @@ class MonitorNode(Node):
         if self._active is not None and st.get("id") == self._active["id"]:
             return  # a resent answer
         try:
-            formula = parse_formula(st["ltl"], self.world.regions)
+            formula = parse_formula(st["ltl"])
             t0 = float(st["path_stamp"])
             mon = TraceMonitor(formula, self.world, start_time=t0, end_time=t0 + int(st["horizon"]) * float(st["dt"]),
                                substeps=self.settings.substeps)
@@ -200,17 +199,7 @@ def add_flight_nodes(session, *, sim_params: Sequence[str] = (), monitor_params:
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
-    try:
-        try:
-            node = MonitorNode()
-        except (ConfigError, FileNotFoundError, ValueError) as e:
-            print(f"monitor_node: cannot start: {e}", file=sys.stderr)
-            return 1
-        return spin_until_shutdown(node, num_threads=1)
-    finally:
-        if rclpy.ok():
-            rclpy.shutdown()
+    return run_node(MonitorNode, "monitor_node", args, num_threads=1)
 
 
 if __name__ == "__main__":

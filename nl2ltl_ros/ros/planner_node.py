@@ -28,6 +28,7 @@ from visualization_msgs.msg import MarkerArray
 from . import messages as m
 from ..config_meta import meta
 from .convert import plan_to_path, world_markers
+from .odom import OdomCache
 from .params import declare_config, watch_config
 from .qos import latched_qos
 from .replay import CONFLICT, NEW, PENDING, REPLAY
@@ -61,10 +62,19 @@ class PlannerNodeConfig:
         "Longer ltl messages are answered with an error", 1, 1_000_000))
     max_formula_nodes: int = field(default=500, metadata=meta(
         "Formulas with more nodes after rewriting (<->, xor, W, M, R) are answered with an error", 1, 5000))
+    odom_timeout: float = field(default=1.0, metadata=meta(
+        "Plan from odom when its latest state is at most this old [s], else from the configured start (0: never)",
+        0.0, 3600.0))
+    rerun: str = field(default="off", metadata=meta(
+        "Live rerun stream: off, spawn, connect:URL (rr.connect_grpc) or save:FILE", read_only=True))
 
     def __post_init__(self) -> None:
         if self.queue_size < 1 or self.max_formula_chars < 1 or not self.frame_id:
             raise ValueError("queue_size, max_formula_chars must be >= 1 and frame_id non-empty")
+        from ..flight.config import rerun_problem
+
+        if rerun_problem(self.rerun):
+            raise ValueError(rerun_problem(self.rerun))
 
 
 @dataclass(frozen=True)
@@ -96,6 +106,12 @@ class PlannerNode(QueuedWorkerNode):
         self._status_pub = self.create_publisher(String, "plan_status", latched_qos())
         self._regions_pub = self.create_publisher(MarkerArray, "regions", latched_qos())
         self.add_text_input("ltl", latched_too=True)
+        self.odom = OdomCache(self, frame_id=self.settings.frame_id, callback_group=self.io_group)
+        self.live = None
+        if self.settings.rerun != "off":  # rerun loads only when asked for
+            from ..viz import open_live
+
+            self.live = open_live(self.settings.rerun, world=self.world)
         self.publish(self._regions_pub, world_markers(self.world, self.settings.frame_id,
                                                       self.get_clock().now().to_msg()))
         self.get_logger().info(f"planning in world {self.world.name} ({len(self.world.regions)} regions); "
@@ -147,7 +163,8 @@ class PlannerNode(QueuedWorkerNode):
     # --- work group -------------------------------------------------------------------------------
     def work(self, job: PlanJob) -> None:
         req = job.req
-        result = self.planner.plan(job.formula)
+        start = self._start()
+        result = self.planner.plan(job.formula, start=start.state)
         stamp = None
         if result.ok:
             now = self.get_clock().now().nanoseconds * 1e-9
@@ -156,9 +173,25 @@ class PlannerNode(QueuedWorkerNode):
             self.publish(self._path_pub, path)
         payload = m.plan_status_payload(req.id, result, ltl=req.ltl, command=req.command, path_stamp=stamp,
                                         latency_ms=(time.perf_counter() - job.t0) * 1e3)
+        payload.update(start.to_payload())
         m.validate(payload, "plan_status")
         self._answer(payload)
+        if self.live is not None:
+            self.live.log_plan(payload, result.states if result.ok else None, stamp)
         self.replay.finish(req.id, req.ltl, payload)
+
+    def _start(self):
+        """Fresh, valid odometry, else the configured start, with the reason (flight.start)."""
+        from ..flight.start import choose_start
+
+        config = getattr(self.planner, "config", None)
+        return choose_start(odom=self.odom.latest, now=self.odom.now(), timeout=self.settings.odom_timeout,
+                            world=self.world, configured=getattr(config, "start", None) or ())
+
+    def destroy_node(self) -> None:
+        if getattr(self, "live", None) is not None:
+            self.live.close()
+        super().destroy_node()
 
     def work_failed(self, job: PlanJob, exc: BaseException) -> None:
         self.replay.finish(job.req.id, job.req.ltl, None)

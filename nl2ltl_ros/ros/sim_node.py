@@ -12,29 +12,20 @@ Parameters: :class:`nl2ltl_ros.flight.SimConfig` (rate, world, start, frame ids,
 from __future__ import annotations
 
 import sys
-from typing import Any, Optional
+from typing import Optional
 
 import numpy as np
-import rclpy
 from nav_msgs.msg import Odometry, Path
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from ..config_meta import fields_meta
 from ..flight import SimConfig, SimDrone, TrajectoryError
 from ..flight.frames import rpy_from_quaternion
 from .convert import from_time
 from .odom import odom_qos, state_to_odometry
-from .params import ConfigError, ParamSpec, declare_config
-from .spin import spin_until_shutdown
-
-
-def declare_settings(node: Node, cls: type) -> Any:
-    """Declare one ROS parameter per field of ``cls`` from its metadata; the filled config."""
-    specs = {name: ParamSpec(m.help, m.min, m.max, m.choices, m.read_only, m.none_as)
-             for name, m in fields_meta(cls).items()}
-    return declare_config(node, cls, specs)
+from .params import declare_config
+from .spin import run_node
 
 
 def path_knots(path: Path) -> tuple[np.ndarray, np.ndarray]:
@@ -64,7 +55,7 @@ class SimNode(Node):
                  parameter_overrides=None, cli_args=None) -> None:
         super().__init__(node_name, namespace=namespace, context=context, cli_args=cli_args,
                          parameter_overrides=parameter_overrides or [])
-        self.settings: SimConfig = declare_settings(self, SimConfig)
+        self.settings: SimConfig = declare_config(self, SimConfig)
         from ..planning import load_world
 
         self.world = load_world(self.settings.world)
@@ -115,17 +106,7 @@ class SimNode(Node):
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
-    try:
-        try:
-            node = SimNode()
-        except (ConfigError, FileNotFoundError, ValueError) as e:
-            print(f"sim_node: cannot start: {e}", file=sys.stderr)
-            return 1
-        return spin_until_shutdown(node, num_threads=1)
-    finally:
-        if rclpy.ok():
-            rclpy.shutdown()
+    return run_node(SimNode, "sim_node", args, num_threads=1)
 
 
 if __name__ == "__main__":

@@ -77,7 +77,7 @@ class FakePlanner:
         self.delay, self.horizon, self.dt = delay, horizon, dt
         self.calls = 0
 
-    def plan(self, formula) -> PlanResult:
+    def plan(self, formula, start=None) -> PlanResult:
         self.calls += 1
         if self.delay:
             time.sleep(self.delay)
@@ -88,7 +88,7 @@ class FakePlanner:
         if unknown:
             return PlanResult(PlanStatus.ERROR, f"unknown atomic proposition(s) {', '.join(unknown)}",
                               formula=text, horizon=self.horizon, dt=self.dt)
-        pts = [self.world.start] + [self.world.regions[a].center for a in names if "!" not in text]
+        pts = [self.world.start if start is None else np.asarray(start, float)[:3]] + [self.world.regions[a].center for a in names if "!" not in text]
         if "!" in text:
             return PlanResult(PlanStatus.INFEASIBLE, "fake: negations are unsatisfiable here", formula=text)
         T = self.horizon

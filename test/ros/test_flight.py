@@ -1,0 +1,79 @@
+"""Plan → flight → verdict over real DDS: the planner, sim_node and monitor_node in one Session."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+from conftest import write_params
+
+from nl2ltl_ros.ros import messages as m
+from nl2ltl_ros.ros.monitor_node import add_flight_nodes
+
+pytestmark = pytest.mark.ros
+
+
+@pytest.fixture
+def flight(session_factory, tmp_path):
+    """FakeTranslator (a table, no model) + the real planner at T=12 (6 s flights) + sim + monitor."""
+    from rclpy.parameter import Parameter
+
+    params = write_params(tmp_path / "p.yaml", "planner_node", horizon=12, dt=0.5, time_limit=20.0)
+    s = session_factory(planner_params=str(params), real_planner=True)
+    watcher = add_flight_nodes(s, sim_overrides=[Parameter("rate", value=30.0)])
+    assert watcher.wait_odom(10.0, count=3), "sim_node publishes no odom"
+    return s, watcher
+
+
+def _fly(s, watcher, text: str, timeout: float = 40.0):
+    i = s.client.send(text)
+    a = s.client.wait(i, timeout)
+    assert a.status and a.status["status"] in ("optimal", "feasible"), a.status
+    verdict = watcher.wait_final(i, a.status["horizon"] * a.status["dt"] + 10.0)
+    return a, verdict
+
+
+def test_a_command_is_flown_and_monitored_to_satisfied(flight):
+    s, watcher = flight
+    a, v = _fly(s, watcher, "go to the red room")
+    assert v is not None and v["verdict"] == "satisfied" and v["final"], v
+    assert m.schema_errors(v, "monitor") == []
+    assert v["formula"] == a.status["ltl"] and v["plan_start"] == a.status["path_stamp"]
+    history = watcher.verdicts[a.id]
+    assert history[0]["verdict"] == "pending" and not history[0]["final"]
+    time.sleep(0.3)
+    assert s.planner_node.world.regions["red_room"].contains(watcher.odom_state[:3])
+
+
+def test_the_next_command_is_planned_from_where_the_drone_is(flight):
+    s, watcher = flight
+    a1, v1 = _fly(s, watcher, "go to the red room")
+    assert v1["verdict"] == "satisfied"
+    time.sleep(a1.status["horizon"] * a1.status["dt"] * 0 + 0.5)  # the drone now holds in the red room
+    here = watcher.odom_state.copy()
+    a2, v2 = _fly(s, watcher, "visit the blue room")
+    assert a2.status["start_source"] == "odom", a2.status
+    assert np.allclose(a2.status["start"][:3], here[:3], atol=1e-6)
+    assert np.allclose([a2.path.poses[0].pose.position.x, a2.path.poses[0].pose.position.y], here[:2], atol=1e-6)
+    assert v2["verdict"] == "satisfied", v2
+
+
+def test_sim_ignores_a_path_it_cannot_follow(flight):
+    from nav_msgs.msg import Path
+
+    from nl2ltl_ros.ros.qos import latched_qos
+
+    s, watcher = flight
+    before = watcher.odom_state.copy()
+    pub = s.client.create_publisher(Path, "plan", latched_qos())
+    bad = Path()
+    bad.header.frame_id = "odom"  # another frame: no tf here
+    end = time.monotonic() + 5
+    while s.sim_node.rejected == 0 and time.monotonic() < end:
+        pub.publish(bad)
+        time.sleep(0.1)
+    assert s.sim_node.rejected >= 1
+    n = watcher.odom_count
+    assert watcher.wait_odom(5.0, count=n + 3)  # still flying (holding), still publishing
+    assert np.allclose(watcher.odom_state[:3], before[:3])
