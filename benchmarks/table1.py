@@ -65,13 +65,8 @@ ROW_NAMES = {
     "syn-aug-raw-none": "FT-Raw-NoConstrainedDecoding", "syn-aug-canonical-none": "FT-Canonical-NoConstrainedDecoding",
     "syn-raw-trie": "FT-Raw, synthetic, no augmentation", "syn-canonical-trie": "FT-Canonical, synthetic, no augmentation",
 }
-# Epochs per corpus size: small corpora need many passes, drone's 5900 rows few.
-EPOCHS = {("drone", "syn-aug"): 2.5, ("drone", "syn"): 8, ("cleanup", "syn-aug"): 15, ("cleanup", "syn"): 60,
-          ("pick", "syn-aug"): 60, ("pick", "syn"): 100, ("drone", "golden"): 10, ("cleanup", "golden"): 8,
-          ("pick", "golden"): 20, ("drone", "ours"): 4, ("cleanup", "ours"): 25, ("pick", "ours"): 60,
-          ("drone", "union"): 2, ("cleanup", "union"): 12, ("pick", "union"): 30}
-# ``ours-equal``: our corpus with exactly the optimiser steps that the syn-aug rows took (same compute).
-SYN_AUG_STEPS = {"drone": 463, "cleanup": 285, "pick": 120}
+# Every model is trained by ``train``'s defaults (its own budget: a validation split of the training
+# corpus, best checkpoint, early stopping); --max-steps overrides for an experiment.
 
 
 def our_corpus(args, domain: str) -> Path:
@@ -89,22 +84,25 @@ def our_corpus(args, domain: str) -> Path:
     return out
 
 
-def trained(args, domain, corpus, labels, train_file, tag=None, epochs=None, max_steps=None):
+# TrainConfig fields that decide a cached model is still the one these settings would train
+_TRAIN_KEYS = ("max_steps", "epochs", "learning_rate", "validation_fraction", "max_validation_rows", "patience",
+               "freeze_embeddings", "normalize_numbers", "batch_size", "seed", "decoder_layers")
+
+
+def trained(args, domain, corpus, labels, train_file, tag=None, max_steps=None):
     out = Path(args.models_dir) / f"{domain}-{tag or corpus}-{labels}"
-    epochs = (epochs or EPOCHS.get((domain, corpus), 1)) * args.epoch_scale
+    cfg = TrainConfig(domain=domain, train_file=train_file, out_dir=out, labels=labels,
+                      max_steps=max_steps or args.max_steps, seed=args.seed, max_minutes=args.max_minutes,
+                      num_threads=args.threads)
+    want = {k: str(getattr(cfg, k)) for k in _TRAIN_KEYS}
     try:
         m = Manifest.read(out)
         c = m.training["config"]
-        if m.data.get("sha256") == file_sha256(train_file) and (
-                c["epochs"], c.get("max_steps"), c["learning_rate"], c.get("freeze_embeddings"),
-                c.get("normalize_numbers")) == (str(epochs), str(max_steps), str(args.lr), "True", "True"):
+        if m.data.get("sha256") == file_sha256(train_file) and all(c.get(k) == v for k, v in want.items()):
             return out, m.training
     except Exception:  # noqa: BLE001 - absent or stale: retrain
         pass
-    res = train(TrainConfig(domain=domain, train_file=train_file, out_dir=out, labels=labels, epochs=epochs,
-                            max_steps=max_steps, seed=args.seed, learning_rate=args.lr,
-                            max_minutes=args.max_minutes, num_threads=args.threads))
-    return out, res.manifest.training
+    return out, train(cfg).manifest.training
 
 
 def union_corpus(args, domain: str) -> Path:
@@ -147,22 +145,25 @@ def _pct(x) -> str:
 def save(results, path):
     path.parent.mkdir(parents=True, exist_ok=True)
     (path.with_suffix(".json")).write_text(json.dumps(_strict(results), indent=2, allow_nan=False) + "\n")
-    lines = ["| row | train | drone | cleanup | pick | paper drone | paper cleanup | paper pick |", "|---|---|---|---|---|---|---|---|"]
+    lines = ["| row | train | drone exact / semantic | cleanup exact / semantic | pick exact / semantic "
+             "| paper drone | paper cleanup | paper pick |", "|---|---|---|---|---|---|---|---|"]
     for key, name in ROW_NAMES.items():
         got = [results["rows"].get(key, {}).get(d) for d in DOMAINS]
         if all(g is None for g in got):
             continue
         paper = PAPER.get(key, ("–",) * 3)
-        cells = [f"{100 * g['exact']:.1f}" if g else "–" for g in got]
+        cells = [f"{100 * g['exact']:.1f} / {100 * g['semantic']:.1f}" if g else "–" for g in got]
         train_on = "golden-dev k-fold" if key.startswith("golden") else key.split("-raw")[0].split("-canonical")[0]
         train_on = {"ours": "ours (rules)", "ours-equal": "ours (rules)", "union": "ours + syn-aug"}.get(train_on, train_on)
         lines.append(f"| {name} | {train_on} | " + " | ".join(cells) + " | " + " | ".join(str(p) for p in paper) + " |")
-    lines += ["", "Exact match % on golden-dev (paper: full golden set, BART-large on GPU). The paper columns of the "
-              "'our corpus' rows repeat its synthetic-only figures (GPT-3 corpus). Training time per model:", ""]
+    lines += ["", "Exact / Spot-semantic match % on golden-dev (paper: exact, full golden set, BART-large on GPU). "
+              "The paper columns of the 'our corpus' rows repeat its synthetic-only figures (GPT-3 corpus). "
+              "Every model trained by `train`'s defaults. Training per model:", ""]
     for key, per in results["rows"].items():
         for d, g in per.items():
             lines.append(f"- {key} / {d}: semantic {_pct(g['semantic'])}, top-5 {_pct(g['top_k_accuracy'])}, "
-                         f"train {g.get('train_seconds', 0):.0f} s, {g.get('train_steps', '?')} steps, "
+                         f"train {g.get('train_seconds') or 0:.0f} s, {g.get('train_steps', '?')} steps "
+                         f"(best {g.get('best_step', '?')}), "
                          f"eval {g['ms_per_command']} ms/cmd (batched)")
     path.with_suffix(".md").write_text("\n".join(lines) + "\n")
     plot(results, path.with_suffix(".png"))
@@ -208,8 +209,8 @@ def main() -> int:
     ap.add_argument("--models-dir", type=Path, default=Path.home() / ".cache" / "nl2ltl_ros" / "table1")
     ap.add_argument("--out", type=Path, default=REPO / "benchmarks" / "results" / "translator" / "table1")
     ap.add_argument("--folds", type=int, default=5)
-    ap.add_argument("--epoch-scale", type=float, default=1.0)
-    ap.add_argument("--lr", type=float, default=1.5e-4)
+    ap.add_argument("--max-steps", type=int, default=None,
+                    help="step ceiling for every model (default: train's own budget from the corpus size)")
     ap.add_argument("--max-minutes", type=float, default=None, help="per-model training budget")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--threads", type=int, default=1, help="torch threads (1: robust when other jobs share the CPU)")
@@ -236,6 +237,8 @@ def main() -> int:
     def record(key, domain, m, training):
         m = {k: v for k, v in m.items()}
         m["train_seconds"], m["train_steps"] = training.get("seconds"), training.get("steps")
+        m["best_step"], m["train_status"] = training.get("best_step"), training.get("status")
+        m["load_average"] = os.getloadavg()
         results["rows"].setdefault(key, {})[domain] = m
         save(results, args.out)
         print(f"{key:28s} {domain:8s} exact {100 * m['exact']:.2f}%  (paper {PAPER.get(key, ('-',) * 3)[DOMAINS.index(domain)]})", flush=True)
@@ -256,9 +259,10 @@ def main() -> int:
                 model, tinfo = trained(args, domain, "ours", labels, our_corpus(args, domain))
                 for mode in ("trie", "none"):
                     record(f"ours-{labels}-{mode}", domain, evaluate_model(model, dev, decoding=mode), tinfo)
-            if "ours-equal" in args.stages:
+            if "ours-equal" in args.stages:  # our corpus at the steps the syn-aug model took (same compute)
+                _, syn_aug = trained(args, domain, "syn-aug", labels, data / "syn-aug.jsonl")
                 model, tinfo = trained(args, domain, "ours-equal", labels, our_corpus(args, domain),
-                                       max_steps=SYN_AUG_STEPS[domain])
+                                       max_steps=syn_aug["steps"])
                 record(f"ours-equal-{labels}-trie", domain, evaluate_model(model, dev, decoding="trie"), tinfo)
             if "union" in args.stages:
                 model, tinfo = trained(args, domain, "union", labels, union_corpus(args, domain))

@@ -111,6 +111,15 @@ class TranslatorConfig:
     # rather than act on a guess.
     confidence_threshold: float = field(default=0.5, metadata=meta(
         "Below this confidence the answer is status clarify", 0.0, 1.0, read_only=True))
+    # The threshold as a risk: the lowest confidence whose accepted answers had at most this
+    # error rate on the model's validation split (manifest ``calibration``); wins over
+    # confidence_threshold when set.
+    target_error_rate: Optional[float] = field(default=None, metadata=meta(
+        "Set the clarify threshold from this target error rate (0 = off: use confidence_threshold)",
+        0.0, 1.0, none_as=0.0, read_only=True))
+    # Temper candidate scores by the temperature fitted at training time (manifest ``calibration``).
+    calibrated: bool = field(default=True, metadata=meta(
+        "Use the model's fitted confidence temperature (temperature scaling)", read_only=True))
     max_input_chars: int = field(default=2000, metadata=meta("Longest input the model reads", 1, 1_000_000,
                                                              read_only=True))
     max_source_tokens: int = field(default=64, metadata=meta("Input tokens kept by the tokenizer", 4, 512,

@@ -31,6 +31,7 @@ class Manifest:
     training: dict = field(default_factory=dict)  # steps, seconds, loss, status, config
     format_version: int = FORMAT_VERSION
     input_normalization: str = ""                 # text_normalization scheme used in training
+    calibration: dict = field(default_factory=dict)  # temperature, risk-coverage (see calibration.py)
 
     def write(self, model_dir: Path) -> Path:
         path = Path(model_dir) / MANIFEST_NAME

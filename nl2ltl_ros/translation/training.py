@@ -96,6 +96,20 @@ def _budget(cfg: TrainConfig, n_train: int) -> Budget:
     return Budget(floor=max(1, total // 3), ceiling=total, eval_every=max(5, total // 20))
 
 
+def _calibrate(model, tokenizer, manifest: Manifest, out_dir: Path, val_rows) -> dict:
+    """Temperature and risk-coverage table from the translator's default decoding on the validation split."""
+    from .calibration import calibrate
+    from .config import TranslatorConfig
+    from .translator import Translator
+
+    model.eval()
+    tr = Translator(model, tokenizer, manifest, TranslatorConfig(num_threads=None, calibrated=False), str(out_dir))
+    results = tr.translate_batch([ex.natural for ex in val_rows])
+    points = [([c.score for c in r.candidates] or [0.0], r.formula == ex.formula, tr.config.beam_size == 1)
+              for r, ex in zip(results, val_rows)]
+    return calibrate(points)
+
+
 def train(config: TrainConfig, callbacks: Sequence = ()) -> TrainResult:
     """Fine-tune a translator; raises ValueError on bad input, ModelLoadError on a bad base model.
     ``callbacks`` are extra ``TrainerCallback`` objects (e.g. for a benchmark's own monitoring)."""
@@ -180,6 +194,8 @@ def train(config: TrainConfig, callbacks: Sequence = ()) -> TrainResult:
                   "final_loss": losses[-1] if losses else None, "mean_loss": out.training_loss,
                   "config": {k: str(v) for k, v in asdict(cfg).items()}},
     )
+    if val_rows:
+        manifest.calibration = _calibrate(model, tokenizer, manifest, cfg.out_dir, val_rows)
     if main_process:
         manifest.write(cfg.out_dir)
     return TrainResult(status, cfg.out_dir, trainer.state.global_step, float(trainer.state.epoch or 0.0),

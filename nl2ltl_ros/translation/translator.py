@@ -28,6 +28,8 @@ from .manifest import Manifest
 from .results import Candidate, TranslationResult, TranslationStatus
 from .data import normalize_command
 from .text_hygiene import NotText, decode_bytes, repair
+from .calibration import confidence as calibrated_confidence
+from .calibration import temperature_of, threshold_for_error_rate
 
 TextLike = Union[str, bytes]
 
@@ -52,6 +54,11 @@ class Translator:
             if LeanBert2Bert.supports(model):
                 self._lean = LeanBert2Bert(model)
         self._lock = threading.Lock()
+        cal = manifest.calibration or {}
+        self.temperature = temperature_of(cal) if self.config.calibrated else 1.0
+        self.threshold = self.config.confidence_threshold
+        if self.config.target_error_rate and cal.get("risk_coverage"):
+            self.threshold = threshold_for_error_rate(cal["risk_coverage"], self.config.target_error_rate)
 
     @classmethod
     def load(cls, model_dir: Union[str, Path], config: Optional[TranslatorConfig] = None) -> "Translator":
@@ -167,16 +174,14 @@ class Translator:
     def _result(self, natural: str, beams, ms: float) -> TranslationResult:
         cands = self._candidates(beams)
         top = cands[0]
-        if self.config.beam_size > 1:
-            confidence = top.probability / max(sum(c.probability for c in cands), 1e-300)
-        else:
-            confidence = top.probability  # one beam: its own probability is all we know
+        # the winner's share of the beam's (tempered) probability mass; one beam: its own probability
+        confidence = calibrated_confidence([c.score for c in cands], self.temperature, self.config.beam_size == 1)
         shown = cands[: self.config.top_k]
         if top.formula is None:
             return TranslationResult(TranslationStatus.ERROR, natural, self.name, confidence=confidence,
                                      candidates=shown, latency_ms=ms,
                                      error=f"the model's output is not a formula of domain {self.domain.name!r}: {top.text!r}")
-        status = TranslationStatus.OK if confidence >= self.config.confidence_threshold else TranslationStatus.CLARIFY
+        status = TranslationStatus.OK if confidence >= self.threshold else TranslationStatus.CLARIFY
         f = top.formula
         return TranslationResult(status, natural, self.name, formula=f, canonical=self.domain.print(f, "canonical"),
                                  raw=self.domain.print(f, "raw"), ltl=top.ltl, confidence=confidence,

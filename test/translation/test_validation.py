@@ -115,3 +115,21 @@ def test_the_saved_model_is_the_best_checkpoint(tmp_path, grouped_corpus):
                                  tr.codec, tr.manifest.max_label_tokens + 1)
     assert exact == pytest.approx(v["best_exact"], abs=1e-6) and loss == pytest.approx(v["best_loss"], rel=1e-3)
     assert json.loads((res.model_dir / MANIFEST_NAME).read_text())["training"]["status"] in ("completed", "early_stopped")
+
+
+def test_training_saves_a_calibration_and_the_translator_uses_it(tmp_path, grouped_corpus):
+    from nl2ltl_ros.translation import Translator, TranslatorConfig
+
+    res = train(TrainConfig(domain="drone", train_file=grouped_corpus, out_dir=tmp_path / "m", max_steps=8,
+                            batch_size=8, learning_rate=1e-3, encoder_layers=1, decoder_layers=1,
+                            validation_fraction=0.25, progress=False))
+    cal = res.manifest.calibration
+    assert cal["n"] == res.manifest.data["validation_rows"] and 0.25 <= cal["temperature"] <= 20.0
+    assert cal["risk_coverage"][-1][1] == 1.0  # the last row accepts everything
+    plain = Translator.load(res.model_dir, TranslatorConfig(calibrated=False))
+    tempered = Translator.load(res.model_dir, TranslatorConfig(target_error_rate=0.5))
+    assert tempered.temperature == cal["temperature"] and plain.temperature == 1.0
+    a, b = plain.translate("go to the blue room"), tempered.translate("go to the blue room")
+    assert a.formula == b.formula  # tempering changes the confidence, never the answer
+    if cal["temperature"] != 1.0 and len(a.candidates) > 1:
+        assert a.confidence != pytest.approx(b.confidence)
