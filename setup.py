@@ -70,6 +70,8 @@ setup(
             "nl2ltl-ros = nl2ltl_ros.cli:main",
             "translator_node = nl2ltl_ros.ros.translator_node:main",
             "planner_node = nl2ltl_ros.ros.planner_node:main",
+            "sim_node = nl2ltl_ros.ros.sim_node:main",
+            "monitor_node = nl2ltl_ros.ros.monitor_node:main",
         ],
     },
     zip_safe=False,
