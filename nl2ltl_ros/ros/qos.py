@@ -7,6 +7,11 @@
   after the translator, a restarted node, ``nl2ltl-ros send``) gets the last one.
 * :func:`result_reader_qos`: what a subscriber to results uses, TRANSIENT_LOCAL
   (to get the latched sample) with a deep queue of its own.
+* the planner reads ``ltl`` twice, with :func:`command_qos` (volatile: matches
+  default-QoS publishers such as ``ros2 topic pub``) and :func:`result_reader_qos`
+  (transient-local: gets the translator's latched sample); a sample that reaches
+  both is handled once (``worker_node.add_text_input``).  DURABILITY
+  BEST_AVAILABLE would resolve once, at creation, and miss later volatile publishers.
 """
 
 from __future__ import annotations
