@@ -91,3 +91,20 @@ def test_bringup_then_send_then_ctrl_c(mode, tiny_model, tmp_path):
             log = bring.communicate()[0]
             pytest.fail("bringup did not stop on Ctrl-C:\n" + log[-2000:])
     assert bring.returncode == 0, log[-2000:]
+
+
+def test_cli_does_not_import_rclpy():
+    """cli/ goes through nl2ltl_ros.ros for everything ROS (send, bringup, demo)."""
+    import ast
+    from pathlib import Path
+
+    import nl2ltl_ros.cli as cli
+
+    ros_roots = {"rclpy", "std_msgs", "nav_msgs", "visualization_msgs", "rcl_interfaces", "geometry_msgs"}
+    offenders = []
+    for path in Path(cli.__file__).parent.glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = [a.name for a in node.names] if isinstance(node, ast.Import) else (
+                [node.module or ""] if isinstance(node, ast.ImportFrom) and not node.level else [])
+            offenders += [f"{path.name}: {n}" for n in names if n.split(".")[0] in ros_roots]
+    assert offenders == []
