@@ -4,7 +4,11 @@ Translates golden-dev commands one at a time (as the ROS node does) and
 reports p50/p90 latency for beams 1/5/10 under trie, grammar and unconstrained
 decoding, plus the trie's overhead over unconstrained decoding at the same beam.
 Targets (issue 4): p50 <= 30 ms at beam 1; trie overhead <= 10%.  Each setting is timed on
-both decoding paths (the embedded model's lean search, and ``generate``).
+both decoding paths (the embedded model's lean search, and ``generate``).  Then, with the
+translator's default settings (``TranslatorConfig()``: trie, beam 5, 1 thread), the p50 of a
+single command and the throughput of ``translate_batch`` (length-sorted batches, what
+``translate --input`` and ``evaluate`` use) over all golden-dev commands (issue 13 targets:
+p50 <= 30 ms, >= 200 commands/s).
 
     python benchmarks/translator_latency.py --model ~/.cache/nl2ltl_ros/table1/drone-syn-aug-raw
 """
@@ -32,6 +36,28 @@ def pct(xs, q):
     return xs[min(len(xs) - 1, int(q * len(xs)))]
 
 
+def defaults(model, texts, all_texts) -> dict:
+    """Single-command latency and batched throughput with ``TranslatorConfig()`` as a user gets it."""
+    tr = Translator.load(model, TranslatorConfig())
+    tr.translate_batch(texts[:5])
+    ms, alone = [], []
+    for t in texts:
+        t0 = time.perf_counter()
+        alone.append(tr.translate(t))
+        ms.append(1000 * (time.perf_counter() - t0))
+    t0 = time.perf_counter()
+    batch = tr.translate_batch(all_texts)
+    per_s = len(all_texts) / (time.perf_counter() - t0)
+    agrees = sum(a.formula == b.formula for a, b in zip(alone, batch))
+    greedy = Translator.load(model, TranslatorConfig(beam_size=1, top_k=1))
+    t0 = time.perf_counter()
+    greedy.translate_batch(all_texts)
+    per_s1 = len(all_texts) / (time.perf_counter() - t0)
+    return {"single_p50_ms": round(statistics.median(ms), 2), "single_p90_ms": round(pct(ms, 0.9), 2),
+            "batch_n": len(all_texts), "batch_size": tr.config.batch_size, "batch_cmd_per_s": round(per_s, 1),
+            "batch_beam1_cmd_per_s": round(per_s1, 1), "batch_agrees": f"{agrees} / {len(alone)}"}
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--model", type=Path, default=Path.home() / ".cache" / "nl2ltl_ros" / "table1" / "drone-syn-aug-raw")
@@ -41,6 +67,7 @@ def main() -> int:
     ap.add_argument("--decodings", nargs="+", default=["none", "trie", "grammar"])
     ap.add_argument("--threads", type=int, default=1, help="torch threads (1: robust when other jobs share the CPU)")
     ap.add_argument("--out", type=Path, default=REPO / "benchmarks" / "results" / "translator" / "latency")
+    ap.add_argument("--defaults-only", action="store_true", help="only the default-settings single and batched figures")
     args = ap.parse_args()
     import torch
     from tqdm import tqdm
@@ -52,7 +79,8 @@ def main() -> int:
     texts = [r["natural"] for r in rows][: args.n]
     out = {"model": str(args.model), "n": len(texts), "load_average_start": os.getloadavg(), "settings": []}
     # every setting runs twice: the lean forward pass and search (the default) and plain ``generate``
-    settings = [(b, d, lean) for b in args.beams for d in args.decodings for lean in (True, False)]
+    settings = [] if args.defaults_only else [(b, d, lean) for b in args.beams for d in args.decodings
+                                              for lean in (True, False)]
     bar = tqdm(total=len(settings), desc="latency", unit="setting")
     for beam, dec, lean in settings:
         tr = Translator.load(args.model, TranslatorConfig(decoding=dec, beam_size=beam, top_k=min(5, beam),
@@ -71,6 +99,7 @@ def main() -> int:
                                 "p90_ms": round(pct(ms, 0.9), 2), "mean_ms": round(statistics.mean(ms), 2)})
         bar.update(1)
     bar.close()
+    out["defaults"] = defaults(args.model, texts, [r["natural"] for r in rows])
     out["load_average_end"] = os.getloadavg()
     lines = ["| beam | decoding | path | p50 wall ms | p90 wall ms | p50 CPU ms (1 thread) | overhead vs none (p50 CPU) |",
              "|---|---|---|---|---|---|---|"]
@@ -81,6 +110,13 @@ def main() -> int:
         s["overhead_vs_none"] = over
         lines.append(f"| {s['beam']} | {s['decoding']} | {s['path']} | {s['p50_ms']} | {s['p90_ms']} "
                      f"| {s['p50_cpu_ms']} | {over} |")
+    d = out["defaults"]
+    lines += ["", "| default settings (trie, beam 5, 1 thread) | value |", "|---|---|",
+              f"| single command p50 / p90 wall | {d['single_p50_ms']} / {d['single_p90_ms']} ms |",
+              f"| batched (translate_batch, {d['batch_n']} commands, batch {d['batch_size']}) | "
+              f"{d['batch_cmd_per_s']} commands/s |",
+              f"| batched, beam 1 | {d['batch_beam1_cmd_per_s']} commands/s |",
+              f"| batched answers equal to one-at-a-time answers | {d['batch_agrees']} |"]
     lines.append(f"\nModel {args.model.name}, {len(texts)} golden-dev commands one at a time, {args.threads} torch "
                  f"thread(s); load average {out['load_average_start'][0]:.1f} → {out['load_average_end'][0]:.1f} "
                  "(other jobs share the 2 cores).")

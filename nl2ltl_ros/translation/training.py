@@ -24,6 +24,7 @@ from .base_models import build_embedded, load_seq2seq, subword_codec
 from .config import EMBEDDED, LabelType, TrainConfig
 from .label_codec import label_vocabulary
 from .manifest import Manifest, file_sha256
+from .model_card import strip_local_paths, write_model_card
 from .data import NUMBER_WORDS, load_examples, normalize_command
 from .validation import Budget, ValidationHistory, auto_budget, exact_and_loss, make_callback, split_validation
 
@@ -169,6 +170,7 @@ def train(config: TrainConfig, callbacks: Sequence = ()) -> TrainResult:
 
     cfg.out_dir.mkdir(parents=True, exist_ok=True)
     model.generation_config.max_length = max_label + 1
+    strip_local_paths(model.config)  # no machine paths in config.json
     trainer.save_model(str(cfg.out_dir))  # save_pretrained: safetensors + config + generation config
     main_process = trainer.is_world_process_zero()  # under torchrun/accelerate only rank 0 writes
     if main_process:
@@ -198,5 +200,7 @@ def train(config: TrainConfig, callbacks: Sequence = ()) -> TrainResult:
         manifest.calibration = _calibrate(model, tokenizer, manifest, cfg.out_dir, val_rows)
     if main_process:
         manifest.write(cfg.out_dir)
+        write_model_card(cfg.out_dir, manifest)
+        (cfg.out_dir / "training_args.bin").unlink(missing_ok=True)  # a pickle; nothing reads it
     return TrainResult(status, cfg.out_dir, trainer.state.global_step, float(trainer.state.epoch or 0.0),
                        seconds, manifest.training["final_loss"], len(examples), manifest)

@@ -123,3 +123,11 @@ def test_time_budget_stops_training_with_a_usable_model(tmp_path, pick_corpus):
     assert res.status.value == "time_budget" and 1 <= res.steps < 50
     tr = Translator.load(res.model_dir, TranslatorConfig(beam_size=2, top_k=2))
     assert tr.translate("pick up the cubes").formula in tr.domain.formula_set
+
+
+def test_model_folder_has_a_card_and_no_machine_paths(tiny_embedded):
+    out, _ = tiny_embedded
+    card = (out / "README.md").read_text()
+    assert "## Training data" in card and "codec.vocab" in card
+    assert '"/' not in (out / "config.json").read_text()  # no absolute paths
+    assert not (out / "training_args.bin").exists()

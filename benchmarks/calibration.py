@@ -1,0 +1,168 @@
+"""Does the confidence mean something?  Reliability, ECE and risk-coverage on golden-dev.
+
+For each domain's model (default: Table I's ``<domain>-ours-raw``, trained by
+``train``'s defaults) the golden-dev commands are translated with the default
+decoding (trie, beam 5), and each answer's confidence is taken twice: raw
+(temperature 1) and calibrated (the temperature that ``train`` fitted on its
+validation split, saved in the manifest).  Reported per domain:
+
+* ECE (10 equal-width bins) and a reliability diagram;
+* the risk-coverage curve, and accuracy at 90% coverage (the 90% most confident);
+* what the target-error threshold gives on golden-dev: for targets of 5% and
+  10% error (set on the synthetic validation split), the error and coverage
+  measured on real commands;
+* the share of errors that have confidence > 0.9.
+
+    python benchmarks/calibration.py [--models-dir DIR] [--domains drone cleanup pick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+from pathlib import Path
+
+os.environ.setdefault("HF_HUB_OFFLINE", "1")
+REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO))
+
+from nl2ltl_ros.translation import Translator, TranslatorConfig  # noqa: E402
+from nl2ltl_ros.translation.calibration import (  # noqa: E402
+    confidence, expected_calibration_error, risk_coverage, threshold_for_error_rate,
+)
+from nl2ltl_ros.translation.data import load_examples  # noqa: E402
+
+DOMAINS = ("drone", "cleanup", "pick")
+TARGETS = (0.05, 0.10)
+
+
+def accuracy_at_coverage(conf, right, coverage: float) -> float:
+    order = sorted(range(len(conf)), key=lambda i: -conf[i])
+    keep = order[: max(1, math.ceil(coverage * len(order)))]
+    return sum(right[i] for i in keep) / len(keep)
+
+
+def reliability(conf, right, bins: int = 10) -> list[dict]:
+    out = []
+    for b in range(bins):
+        lo, hi = b / bins, (b + 1) / bins
+        idx = [i for i, c in enumerate(conf) if lo < c <= hi or (b == 0 and c == 0.0)]
+        if idx:
+            out.append({"lo": lo, "hi": hi, "n": len(idx), "confidence": sum(conf[i] for i in idx) / len(idx),
+                        "accuracy": sum(right[i] for i in idx) / len(idx)})
+    return out
+
+
+def measure(model_dir: Path, data: Path) -> dict:
+    tr = Translator.load(model_dir, TranslatorConfig(calibrated=False))
+    examples = load_examples(data, tr.domain)
+    results = tr.translate_batch([e.natural for e in examples])
+    cal = tr.manifest.calibration or {}
+    t = float(cal.get("temperature", 1.0))
+    right = [r.formula == e.formula for r, e in zip(results, examples)]
+    scores = [[c.score for c in r.candidates] or [0.0] for r in results]
+    out = {"model": model_dir.name, "n": len(examples), "accuracy": sum(right) / len(right), "temperature": t,
+           "validation": {k: cal.get(k) for k in ("n", "accuracy", "ece_before", "ece_after")}}
+    for name, temp in (("raw", 1.0), ("calibrated", t)):
+        conf = [confidence(s, temp) for s in scores]
+        errors = [c for c, ok in zip(conf, right) if not ok]
+        per = {"ece": expected_calibration_error(conf, right), "reliability": reliability(conf, right),
+               "acc_at_90_coverage": accuracy_at_coverage(conf, right, 0.9),
+               "errors_above_0.9": sum(c > 0.9 for c in errors) / max(1, len(errors)),
+               "risk_coverage": [[round(a, 5), round(b, 4), round(c, 4)] for a, b, c in risk_coverage(conf, right)]}
+        if name == "calibrated" and cal.get("risk_coverage"):
+            per["targets"] = {}
+            for target in TARGETS:  # threshold set on the validation split, measured on golden-dev
+                th = threshold_for_error_rate(cal["risk_coverage"], target)
+                acc = [ok for c, ok in zip(conf, right) if c >= th]
+                per["targets"][str(target)] = {"threshold": th, "coverage": len(acc) / len(conf),
+                                               "error": 1 - sum(acc) / len(acc) if acc else None}
+        out[name] = per
+    return out
+
+
+def plot(results: dict, png: Path) -> None:
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("matplotlib missing: no plot (pip install -e '.[bench]')")
+        return
+    doms = list(results)
+    fig, axes = plt.subplots(2, len(doms), figsize=(4.5 * len(doms), 8), squeeze=False)
+    for j, d in enumerate(doms):
+        ax = axes[0][j]
+        ax.plot([0, 1], [0, 1], "k:", lw=1)
+        for name, style in (("raw", "o-"), ("calibrated", "s-")):
+            rel = results[d][name]["reliability"]
+            ax.plot([b["confidence"] for b in rel], [b["accuracy"] for b in rel], style,
+                    label=f"{name} (ECE {100 * results[d][name]['ece']:.1f})")
+        ax.set_title(f"{d}: reliability on golden-dev")
+        ax.set_xlabel("confidence")
+        ax.set_ylabel("accuracy")
+        ax.legend(fontsize=8)
+        ax = axes[1][j]
+        rc = results[d]["calibrated"]["risk_coverage"]
+        ax.plot([c for _, c, _ in rc], [100 * e for _, _, e in rc])
+        ax.axvline(0.9, color="grey", lw=0.8, ls="--")
+        ax.set_title(f"{d}: risk-coverage")
+        ax.set_xlabel("coverage")
+        ax.set_ylabel("error % among accepted")
+    fig.tight_layout()
+    fig.savefig(png, dpi=100)
+    plt.close(fig)
+
+
+def markdown(results: dict) -> str:
+    lines = ["| domain | n | exact | T | ECE raw → calibrated | acc. at 90% coverage | errors with conf > 0.9 (raw → cal.) "
+             "| target 5%: golden error / coverage | target 10%: golden error / coverage |", "|---|---|---|---|---|---|---|---|---|"]
+    for d, r in results.items():
+        tg = r["calibrated"].get("targets", {})
+
+        def cell(t):
+            x = tg.get(str(t))
+            return "–" if not x or x["error"] is None else f"{100 * x['error']:.1f}% / {100 * x['coverage']:.0f}%"
+
+        lines.append(f"| {d} | {r['n']} | {100 * r['accuracy']:.1f} | {r['temperature']:.2f} "
+                     f"| {100 * r['raw']['ece']:.1f} → {100 * r['calibrated']['ece']:.1f} "
+                     f"| {100 * r['calibrated']['acc_at_90_coverage']:.1f} "
+                     f"| {100 * r['raw']['errors_above_0.9']:.0f}% → {100 * r['calibrated']['errors_above_0.9']:.0f}% "
+                     f"| {cell(0.05)} | {cell(0.1)} |")
+    return "\n".join(lines) + "\n"
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--datasets", type=Path, default=REPO.parent / "shared" / "datasets")
+    ap.add_argument("--models-dir", type=Path, default=Path.home() / ".cache" / "nl2ltl_ros" / "table1")
+    ap.add_argument("--model-tag", default="ours-raw", help="model folder <domain>-<tag> under --models-dir")
+    ap.add_argument("--domains", nargs="+", default=list(DOMAINS), choices=DOMAINS)
+    ap.add_argument("--out", type=Path, default=REPO / "benchmarks" / "results" / "translator" / "calibration")
+    args = ap.parse_args()
+    results = {}
+    for d in args.domains:
+        m = args.models_dir / f"{d}-{args.model_tag}"
+        if not m.is_dir():
+            print(f"skip {d}: no model {m}")
+            continue
+        results[d] = measure(m, args.datasets / d / "golden-dev.jsonl")
+        print(f"{d}: exact {100 * results[d]['accuracy']:.1f}, T {results[d]['temperature']:.2f}, "
+              f"acc@90% {100 * results[d]['calibrated']['acc_at_90_coverage']:.1f}", flush=True)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.with_suffix(".json").write_text(json.dumps({"load_average": os.getloadavg(), "results": results},
+                                                        indent=2) + "\n")
+    md = markdown(results) + (f"\nModels `<domain>-{args.model_tag}`, golden-dev, trie decoding, beam 5; "
+                              f"load average {os.getloadavg()[0]:.1f}.\n")
+    args.out.with_suffix(".md").write_text(md)
+    plot(results, args.out.with_suffix(".png"))
+    print(md)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
