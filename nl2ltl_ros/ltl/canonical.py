@@ -88,6 +88,9 @@ def print_canonical(f: Formula, style: CanonicalStyle = CanonicalStyle()) -> str
     return walk(f)
 
 
+_OPERATOR_CHARS = frozenset("[]{};<>|&!~=^*#")
+
+
 def parse_canonical(text: str, style: CanonicalStyle = CanonicalStyle()) -> Formula:
     return _CanonicalParser(text, style).parse()
 
@@ -174,6 +177,8 @@ class _CanonicalParser:
         while self.tok() is not None and self.tok() not in _PUNCT:
             if self.tok() in self.st.word_to_op and self.tok(1) == OPEN:
                 break
+            if _OPERATOR_CHARS.intersection(self.tok()):  # e.g. Spot's X[3] a: not English words
+                raise self.error(f"unexpected operator character in {self.tok()!r}, expected a word")
             words.append(self.tok())
             self.i += 1
         if not words:
