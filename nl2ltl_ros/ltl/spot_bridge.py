@@ -54,6 +54,9 @@ def _measure(sf) -> tuple[int, int]:
     supported = {spot.op_ap, spot.op_tt, spot.op_ff, spot.op_Not, spot.op_X, spot.op_F, spot.op_G,
                  spot.op_And, spot.op_Or, spot.op_U, spot.op_Implies, spot.op_R, spot.op_W, spot.op_M,
                  spot.op_Equiv, spot.op_Xor}
+    # kind -> ((constant nodes, copies of a, copies of b), extra depth)
+    rewritten = {spot.op_Equiv: ((3, 2, 2), 1), spot.op_Xor: ((4, 2, 2), 2), spot.op_R: ((4, 1, 1), 2),
+                 spot.op_W: ((3, 2, 1), 1), spot.op_M: ((2, 1, 2), 1)}
     memo: dict = {}
     stack = [sf]
     while stack:
@@ -73,9 +76,10 @@ def _measure(sf) -> tuple[int, int]:
         if k in (spot.op_And, spot.op_Or):
             n = len(kids) - 1 + sum(sizes)
             depth = len(kids) - 1 + max(memo[c][1] for c in kids)
-        elif k in (spot.op_Equiv, spot.op_Xor, spot.op_W, spot.op_M, spot.op_R):
-            n = 4 + 2 * sum(sizes)  # an upper bound of every rewriting below
-            depth += 3
+        elif k in rewritten:  # exactly what _convert builds (see the rewritings there)
+            (base, wa, wb), extra = rewritten[k]
+            n = base + wa * sizes[0] + wb * sizes[1]
+            depth += extra
         else:
             n = 1 + sum(sizes)
         memo[g] = (n, depth)
