@@ -169,3 +169,14 @@ def test_logged_text_cannot_forge_log_lines():
     line = m.safe_log(forged)
     assert "\n" not in line and "\x1b" not in line and "\\n[FATAL]" in line and "\\x1b[31m" in line
     assert m.safe_log("\ud800") == "\ufffd"
+
+
+def test_ids_with_control_characters_are_escaped_in_both_nodes_logs(session_factory, capfd):
+    s = session_factory()
+    forged = "x\n[FATAL] [0.0] [planner_node]: \u001b[31mforged"
+    s.client.send_raw(json.dumps({"id": forged, "command": "   "}))  # an empty command: both nodes log it
+    assert s.client.wait(forged, 5).status["status"] == "error"
+    time.sleep(0.3)
+    err = capfd.readouterr().err
+    assert err.count("\\n[FATAL] [0.0] [planner_node]: \\x1b[31mforged") >= 2, err[-2000:]
+    assert not any(line.startswith("[FATAL]") for line in err.splitlines())
