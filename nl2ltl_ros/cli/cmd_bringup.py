@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
 HELP = "run translator_node and planner_node until Ctrl-C (one process, or two with --processes)"
 
@@ -15,6 +16,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--planner-params", default=None, metavar="YAML",
                    help="params file of planner_node (default: config/planner.yaml)")
     p.add_argument("--model-dir", default=None, help="translation model folder (overrides the params file)")
+    p.add_argument("--sim", action="store_true",
+                   help="also run sim_node (a simulated drone that flies each plan, publishes odom; the planner "
+                        "then plans from it) and monitor_node (the formula judged on the flight, topic monitor)")
+    p.add_argument("--rerun", default="off", metavar="SETTING",
+                   help="stream the nodes live to rerun: off (default), spawn, connect:URL or save:FILE")
     p.add_argument("--namespace", default=None, metavar="NS",
                    help="run the nodes and their topics under NS (e.g. /robot1: /robot1/command, ...)")
     p.add_argument("--ros-args", dest="ros_args", nargs=argparse.REMAINDER, default=[],
@@ -22,8 +28,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..flight.config import rerun_problem
     from ..ros.commands import bringup
 
+    if rerun_problem(args.rerun):
+        print(f"error: {rerun_problem(args.rerun)}", file=sys.stderr)
+        return 2
     return bringup(processes=args.processes, translator_params=args.translator_params,
                    planner_params=args.planner_params, model_dir=args.model_dir, namespace=args.namespace,
-                   ros_args=args.ros_args)
+                   ros_args=args.ros_args, sim=args.sim, rerun=args.rerun)

@@ -22,11 +22,13 @@ def _normalize_ns(ns: Optional[str]) -> Optional[str]:
 
 
 def bringup(*, processes: bool, translator_params: Optional[str], planner_params: Optional[str],
-            model_dir: Optional[str], namespace: Optional[str], ros_args: Sequence[str]) -> int:
+            model_dir: Optional[str], namespace: Optional[str], ros_args: Sequence[str],
+            sim: bool = False, rerun: str = "off") -> int:
+    """``sim``: also sim_node and monitor_node; ``rerun``: the nodes' live stream (flight/config.py)."""
     loopback_env()
     ns = _normalize_ns(namespace)
     if processes:
-        return _bringup_processes(translator_params, planner_params, model_dir, ns, ros_args)
+        return _bringup_processes(translator_params, planner_params, model_dir, ns, ros_args, sim, rerun)
     from rclpy.parameter import Parameter
 
     from .bringup import Session
@@ -34,8 +36,14 @@ def bringup(*, processes: bool, translator_params: Optional[str], planner_params
 
     over = [Parameter("model_dir", value=model_dir)] if model_dir else []
     try:
+        live = [Parameter("rerun", value=rerun)] if rerun != "off" else []
         session = Session(translator_params=translator_params, planner_params=planner_params,
-                          translator_overrides=over, client=False, namespace=ns, ros_args=list(ros_args))
+                          translator_overrides=over, planner_overrides=live, client=False, namespace=ns,
+                          ros_args=list(ros_args))
+        if sim:
+            from .monitor_node import add_flight_nodes
+
+            add_flight_nodes(session, rerun=rerun, namespace=ns, watcher=False)
     except ConfigError as e:
         print(f"error: invalid parameter: {m.safe_log(e, 1000)}", file=sys.stderr)
         return 2
@@ -44,7 +52,8 @@ def bringup(*, processes: bool, translator_params: Optional[str], planner_params
               file=sys.stderr)
         return 1
     where = f" in namespace {ns}" if ns else ""
-    print(f"translator_node and planner_node running{where} (topics command -> ltl -> plan, plan_status, "
+    flight = ", sim_node and monitor_node (odom, monitor)" if sim else ""
+    print(f"translator_node and planner_node{flight} running{where} (topics command -> ltl -> plan, plan_status, "
           "regions); Ctrl-C stops", flush=True)
     try:
         session.spin_forever()
@@ -53,15 +62,22 @@ def bringup(*, processes: bool, translator_params: Optional[str], planner_params
     return 0
 
 
-def _bringup_processes(translator_params, planner_params, model_dir, ns, ros_args) -> int:
+def _bringup_processes(translator_params, planner_params, model_dir, ns, ros_args, sim=False, rerun="off") -> int:
     import os
+    import uuid
 
+    from .monitor_node import flight_processes, process_rerun
     from .supervisor import Supervisor
 
     textra = (["-p", f"model_dir:={model_dir}"] if model_dir else []) + list(ros_args)
-    sup = Supervisor({"translator_node": node_command("translator_node", translator_params, textra, ns),
-                      "planner_node": node_command("planner_node", planner_params, list(ros_args), ns)},
-                     env=loopback_env(dict(os.environ)))
+    pextra = list(ros_args) + (["-p", f"rerun:={process_rerun(rerun, 'planner_node')}"] if rerun != "off" else [])
+    commands = {"translator_node": node_command("translator_node", translator_params, textra, ns),
+                "planner_node": node_command("planner_node", planner_params, pextra, ns)}
+    if sim:
+        commands.update(flight_processes(ns, ros_args, rerun))
+    env = loopback_env(dict(os.environ))
+    env.setdefault("NL2LTL_RERUN_RECORDING", f"nl2ltl_ros-{uuid.uuid4()}")  # one recording for all the nodes
+    sup = Supervisor(commands, env=env)
     stop = threading.Event()
     old = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
     code: Optional[int] = None

@@ -134,8 +134,8 @@ class MonitorNode(Node):
 class MonitorWatcher(Node):
     """Collects ``monitor`` verdicts by id and the latest ``odom`` state (some executor spins it)."""
 
-    def __init__(self, *, node_name: str = "monitor_watcher", context=None) -> None:
-        super().__init__(node_name, context=context)
+    def __init__(self, *, node_name: str = "monitor_watcher", context=None, namespace: Optional[str] = None) -> None:
+        super().__init__(node_name, context=context, namespace=namespace)
         self._cv = threading.Condition()
         self.verdicts: dict[str, list[dict]] = collections.defaultdict(list)
         self.odom_state: Optional[np.ndarray] = None
@@ -179,16 +179,20 @@ class MonitorWatcher(Node):
 
 
 def add_flight_nodes(session, *, sim_params: Sequence[str] = (), monitor_params: Sequence[str] = (),
-                     sim_overrides: Sequence = (), monitor_overrides: Sequence = (),
-                     watcher: bool = True) -> Optional[MonitorWatcher]:
-    """Add sim_node and monitor_node (and a :class:`MonitorWatcher`) to a started Session.
+                     sim_overrides: Sequence = (), monitor_overrides: Sequence = (), rerun: str = "off",
+                     namespace: Optional[str] = None, watcher: bool = True) -> Optional[MonitorWatcher]:
+    """Add sim_node and monitor_node (and a :class:`MonitorWatcher`) to a Session.
 
-    ``*_params``: ``--ros-args`` arguments (e.g. a params file); ``*_overrides``: Parameters.
-    The session destroys them on close."""
-    made: list = [SimNode(context=session.context, cli_args=list(sim_params), parameter_overrides=list(sim_overrides)),
-                  MonitorNode(context=session.context, cli_args=list(monitor_params),
-                              parameter_overrides=list(monitor_overrides))]
-    w = MonitorWatcher(context=session.context) if watcher else None
+    ``*_params``: ``--ros-args`` arguments (e.g. a params file); ``*_overrides``: Parameters;
+    ``rerun``: both nodes' live stream.  The session destroys them on close."""
+    from rclpy.parameter import Parameter
+
+    live = [Parameter("rerun", value=rerun)] if rerun and rerun != "off" else []
+    made: list = [SimNode(context=session.context, namespace=namespace, cli_args=list(sim_params),
+                          parameter_overrides=live + list(sim_overrides)),
+                  MonitorNode(context=session.context, namespace=namespace, cli_args=list(monitor_params),
+                              parameter_overrides=live + list(monitor_overrides))]
+    w = MonitorWatcher(context=session.context, namespace=namespace) if watcher else None
     if w is not None:
         made.append(w)
     session.sim_node, session.monitor_node = made[0], made[1]
@@ -196,6 +200,27 @@ def add_flight_nodes(session, *, sim_params: Sequence[str] = (), monitor_params:
         session.nodes.append(n)
         session.executor.add_node(n)
     return w
+
+
+def process_rerun(setting: str, node: str) -> str:
+    """A node process's own rerun setting: ``save:FILE`` becomes ``save:FILE-<node>.rrd`` (processes
+    cannot share one file; ``rerun`` opens the files together as one recording)."""
+    kind, _, arg = (setting or "off").partition(":")
+    if kind.strip().lower() != "save":
+        return setting or "off"
+    stem = arg.strip()[:-4] if arg.strip().endswith(".rrd") else arg.strip()
+    return f"save:{stem}-{node}.rrd"
+
+
+def flight_processes(namespace: Optional[str], ros_args: Sequence[str], rerun: str = "off") -> dict[str, list[str]]:
+    """argv of sim_node and monitor_node for ``bringup --sim --processes``."""
+    from .bringup import node_command
+
+    out = {}
+    for node in ("sim_node", "monitor_node"):
+        live = ["-p", f"rerun:={process_rerun(rerun, node)}"] if rerun and rerun != "off" else []
+        out[node] = node_command(node, "", [*ros_args, *live], namespace)
+    return out
 
 
 def main(args=None) -> int:
