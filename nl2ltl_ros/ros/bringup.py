@@ -35,8 +35,10 @@ def loopback_env(env: Optional[dict] = None) -> dict:
     return env
 
 
-def params_args(params_file: Optional[str]) -> list[str]:
-    return ["--ros-args", "--params-file", str(params_file)] if params_file else []
+def params_args(params_file: Optional[str], ros_args: Sequence[str] = ()) -> list[str]:
+    """A node's ``--ros-args``: the params file, then ``ros_args`` (later ones win, as on a command line)."""
+    args = ["--ros-args", "--params-file", str(params_file)] if params_file else []
+    return (args or ["--ros-args"]) + list(ros_args) if ros_args else args
 
 
 def default_params(node: str) -> str:
@@ -61,10 +63,8 @@ class Session:
         from rclpy.signals import SignalHandlerOptions
 
         self.context = rclpy.Context()
-        # no rclpy signal handlers: Ctrl-C belongs to the program embedding the session;
-        # ros_args are global to the context: they apply to every node in it
-        rclpy.init(args=["nl2ltl-session", "--ros-args", *ros_args] if ros_args else None, context=self.context,
-                   domain_id=domain_id, signal_handler_options=SignalHandlerOptions.NO)
+        # no rclpy signal handlers: Ctrl-C belongs to the program embedding the session
+        rclpy.init(context=self.context, domain_id=domain_id, signal_handler_options=SignalHandlerOptions.NO)
         ns = namespace or None
         self.nodes: list = []
         self.translator_node = self.planner_node = None
@@ -74,7 +74,7 @@ class Session:
 
                 tp = default_params("translator_node") if translator_params is None else translator_params
                 self.translator_node = TranslatorNode(translator, context=self.context, namespace=ns,
-                                                      cli_args=params_args(tp),
+                                                      cli_args=params_args(tp, ros_args),
                                                       parameter_overrides=list(translator_overrides))
                 self.nodes.append(self.translator_node)
             if "planner" in nodes:
@@ -82,7 +82,7 @@ class Session:
 
                 pp = default_params("planner_node") if planner_params is None else planner_params
                 self.planner_node = PlannerNode(planner, context=self.context, namespace=ns,
-                                                cli_args=params_args(pp),
+                                                cli_args=params_args(pp, ros_args),
                                                 parameter_overrides=list(planner_overrides))
                 self.nodes.append(self.planner_node)
             self.client = CommandClient(context=self.context, namespace=ns) if client else None

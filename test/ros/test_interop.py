@@ -155,3 +155,15 @@ def test_bringup_processes_restarts_a_killed_child_and_keeps_the_other(tiny_mode
             bring.kill()
             pytest.fail("bringup did not stop on Ctrl-C:\n" + "".join(out.lines)[-2000:])
     assert bring.returncode == 0, "".join(out.lines)[-2000:]
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(120)
+@pytest.mark.parametrize("mode", [[], ["--processes"]], ids=["one-process", "processes"])
+def test_bringup_passes_ros_args_and_stops_with_2_on_a_bad_parameter(mode, tiny_model, tmp_path):
+    tp = _wildcard_params(tmp_path / "t.yaml", model_dir=str(tiny_model))
+    out = subprocess.run(CLI + ["bringup", *mode, "--translator-params", str(tp), "--ros-args", "-p", "horizon:=500"],
+                         capture_output=True, text=True, timeout=100)
+    assert out.returncode == 2, out.stdout[-2000:] + out.stderr[-2000:]
+    assert "horizon=500 is out of range [1, 400]" in out.stdout + out.stderr
+    assert "Traceback" not in out.stdout + out.stderr
