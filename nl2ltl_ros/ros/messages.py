@@ -196,6 +196,9 @@ class Command:
 def parse_command(data: str, *, max_chars: int = 2000) -> Command:
     """Plain text, or JSON ``{"id", "command"}`` (text starting with ``{``, after a BOM)."""
     stripped = strip_bom(data)
+    if len(stripped) > 6 * max_chars + 1000:  # refused before parsing: JSON escapes take <= 6 chars each
+        raise PayloadError(f"command message too long: {len(stripped)} characters (limit {max_chars})",
+                           _id_from_text(stripped), stripped)
     if stripped.startswith("{"):
         payload = load_json(stripped, "command")
         validate(payload, "command")

@@ -40,7 +40,8 @@ HOSTILE_COMMANDS = [
     ('{"id":"sur1","command":"go to the blue room \\ud800"}', "sur1", "surrogate"),
     ('{"id":"sur2","command":"go to the blue room \\udc00 now"}', "sur2", "surrogate"),
     ('{"id":"\\ud800x","command":"go to the blue room"}', None, "surrogate"),
-    ('{"a":' * 200000, None, "nested deeper"),
+    ('{"a":' * 200000, None, "too long"),  # 1 MB: refused before parsing
+    ('{"a":' * 2000, None, "nested deeper"),
     ('{"id":"deep1","command":' + "[" * 5000, "deep1", "nested deeper"),
     ('{"id":' + "9" * 5001 + ',"command":"go"}', None, "malformed JSON"),
     ('{"id":"nan1","command":NaN}', "nan1", "NaN"),
