@@ -69,3 +69,30 @@ def test_plan_config_accepts_both_forms(tmp_path):
     a.write_text("/**:\n  ros__parameters:\n    horizon: 17\n")
     b.write_text("planner_node:\n  ros__parameters:\n    horizon: 17\n")
     assert PlannerConfig.from_yaml(a) == PlannerConfig.from_yaml(b) == PlannerConfig(horizon=17)
+
+
+def test_argparse_flags_come_from_the_same_metadata():
+    import argparse
+
+    from nl2ltl_ros.config_meta import add_arguments, problems
+
+    p = argparse.ArgumentParser()
+    add_arguments(p, PlannerConfig, ["horizon", "solver", "polish", "start"])
+    args = p.parse_args(["--horizon", "500", "--solver", "cbc", "--no-polish"])
+    assert (args.horizon, args.solver, args.polish, args.start) == (500, "cbc", False, None)
+    assert "[1, 400]" in p.format_help() and "T, the number of time steps" in p.format_help()
+    with pytest.raises(SystemExit):
+        p.parse_args(["--solver", "simplex"])
+    cfg = PlannerConfig().replace(horizon=20)
+    assert problems(cfg) == [] and problems(dataclasses_replace_unchecked(cfg, horizon=500)) == [
+        "horizon=500 is out of range [1, 400]"]
+
+
+def dataclasses_replace_unchecked(cfg, **changes):
+    """A copy with ``changes`` that skips __post_init__'s checks (to test the checker itself)."""
+    import copy
+
+    out = copy.copy(cfg)
+    for k, v in changes.items():
+        object.__setattr__(out, k, v)
+    return out
