@@ -1,0 +1,117 @@
+"""Held-out-domain evaluation of the lifted translator (issue 14).
+
+For each held-out domain H of drone / cleanup / pick: train a lifted model with
+``train_lifted`` on the other two domains' files and the pattern library (no data
+of H, no golden data at all), then translate H's golden-dev through the lifted
+model with ``--domain H`` and score exact (AST) and semantic (Spot) match.  Every
+model is also scored on our own office domain (``config/domains/office.yaml``,
+hand-written ``benchmarks/data/office_test.jsonl``), which no model has seen.
+
+    .venv/bin/python benchmarks/lifted_heldout.py [--heldout cleanup drone pick] [--work DIR] [--reuse]
+
+Writes ``benchmarks/results/lifted/heldout.{json,md}``.  One training at a time, one torch thread.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import time
+from pathlib import Path
+
+from nl2ltl_ros.translation import TranslatorConfig
+from nl2ltl_ros.translation.evaluation import evaluate_model
+from nl2ltl_ros.translation.lifted_model import train_lifted
+from nl2ltl_ros.translation.translator import Translator
+
+DOMAINS = ("drone", "cleanup", "pick")
+REPO = Path(__file__).resolve().parents[1]
+DATASETS = Path(os.environ.get("NL2LTL_DATASETS", REPO.parent / "shared" / "datasets"))
+OFFICE = REPO / "benchmarks" / "data" / "office_test.jsonl"
+OUT = REPO / "benchmarks" / "results" / "lifted"
+MAX_STEPS = 900  # the CLI's default for --lifted (nl2ltl_ros/cli/lifted_train.py)
+# Table I of README.md (bold row: per-domain models on our corpus) and the paper's BART-large syn-aug figures
+PER_DOMAIN = {"drone": 86.6, "cleanup": 87.6, "pick": 84.0}
+PER_DOMAIN_SEMANTIC = {"drone": 86.6, "cleanup": 91.5, "pick": 84.0}
+PAPER = {"drone": 69.39, "cleanup": 78.00, "pick": 81.45}
+
+
+def statuses(tr, data: Path, domain: str) -> dict:
+    from nl2ltl_ros.translation.data import read_jsonl
+
+    res = tr.translate_batch([r["natural"] for r in read_jsonl(data)])
+    out: dict = {}
+    for r in res:
+        out[r.status.value] = out.get(r.status.value, 0) + 1
+    return out
+
+
+def score(model_dir: Path, data: Path, domain: str) -> dict:
+    tr = Translator.load(model_dir, TranslatorConfig(num_threads=1), domain)
+    m = evaluate_model(model_dir, data, translator=tr, progress=False)
+    m["statuses"] = statuses(tr, data, domain)
+    return m
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--heldout", nargs="+", default=list(DOMAINS), choices=DOMAINS)
+    ap.add_argument("--work", type=Path, default=Path("/tmp/nl2ltl_lifted_heldout"))
+    ap.add_argument("--reuse", action="store_true", help="reuse a model already trained under --work")
+    ap.add_argument("--max-steps", type=int, default=MAX_STEPS)
+    ap.add_argument("--max-minutes", type=float, default=9.5)
+    args = ap.parse_args()
+    OUT.mkdir(parents=True, exist_ok=True)
+    path = OUT / "heldout.json"
+    results = json.loads(path.read_text()) if path.is_file() else {}
+    for held in args.heldout:
+        sources = [d for d in DOMAINS if d != held]
+        model = args.work / f"lifted-without-{held}"
+        t0 = time.time()
+        if not (args.reuse and (model / "nl2ltl_manifest.json").is_file()):
+            train_lifted(sources, model, num_threads=1, max_steps=args.max_steps, max_minutes=args.max_minutes,
+                         progress=True)
+        manifest = json.loads((model / "nl2ltl_manifest.json").read_text())
+        load = os.getloadavg()
+        row = {"sources": sources, "train_seconds": manifest["training"]["seconds"],
+               "steps": manifest["training"]["steps"], "best_step": manifest["training"]["best_step"],
+               "corpus_rows": manifest["data"]["rows"], "load_average": [round(x, 2) for x in load],
+               "heldout": score(model, DATASETS / held / "golden-dev.jsonl", held),
+               "office": score(model, OFFICE, "office"), "wall_seconds": round(time.time() - t0, 1)}
+        results[held] = row
+        path.write_text(json.dumps(results, indent=2) + "\n")
+        print(f"held out {held}: exact {100 * row['heldout']['exact']:.1f} semantic "
+              f"{100 * row['heldout']['semantic']:.1f}; office exact {100 * row['office']['exact']:.1f} "
+              f"(load {load[0]:.2f})", flush=True)
+    (OUT / "heldout.md").write_text(markdown(results))
+
+
+def markdown(results: dict) -> str:
+    lines = ["Lifted translator, held-out domain: exact / semantic match % on golden-dev; the lifted model",
+             "never saw the held-out domain's data or any golden data. Office: 50 hand-written commands.", "",
+             "| held-out domain | trained on | lifted exact | lifted semantic | clarify / error | office exact / semantic |"
+             " per-domain model (Table I bold) exact / semantic | paper BART-large |",
+             "|---|---|---|---|---|---|---|---|"]
+    for held in DOMAINS:
+        if held not in results:
+            continue
+        r = results[held]
+        h, o = r["heldout"], r["office"]
+        st = h.get("statuses", {})
+        lines.append(f"| {held} | {' + '.join(r['sources'])} + library | **{100 * h['exact']:.1f}** | "
+                     f"{100 * h['semantic']:.1f} | {st.get('clarify', 0)} / {st.get('error', 0)} of {h['n']} | "
+                     f"{100 * o['exact']:.1f} / {100 * o['semantic']:.1f} | "
+                     f"{PER_DOMAIN[held]} / {PER_DOMAIN_SEMANTIC[held]} | {PAPER[held]} |")
+    lines += ["", "Training: " + "; ".join(
+        f"without {k}: {v['steps']} steps (best {v['best_step']}), {v['train_seconds']:.0f} s, "
+        f"{v['corpus_rows']} lifted rows, load average {v['load_average'][0]}" for k, v in results.items()), ""]
+    for held, r in results.items():
+        lines += [f"Most frequent confusions, {held}:", "", "| gold | predicted | count |", "|---|---|---|"]
+        lines += [f"| `{c['gold']}` | `{c['predicted']}` | {c['count']} |" for c in r["heldout"]["confusions"][:6]]
+        lines.append("")
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    main()

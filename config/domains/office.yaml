@@ -1,0 +1,37 @@
+# An office floor (our own domain, for the lifted translator's held-out test):
+# a mobile robot delivering things between the rooms of one storey.  No model is
+# trained on it; `translate --model LIFTED --domain office` grounds commands in
+# the names and descriptions below.  The matching world is config/worlds/office.yaml.
+name: office
+description: Office floor for delivery robots (nl2ltl_ros's own held-out domain)
+raw_syntax: infix
+canonical:
+  words: {globally: always}
+atomic_propositions:
+  - {name: reception, phrase: the reception, tags: [room],
+     descriptions: [the reception, the front desk, the lobby, the entrance]}
+  - {name: kitchen, phrase: the kitchen, tags: [room],
+     descriptions: [the kitchen, the break room, the coffee corner, the pantry]}
+  - {name: meeting_room_1, phrase: meeting room 1, tags: [room],
+     descriptions: [meeting room 1, meeting room one, the first meeting room]}
+  - {name: meeting_room_2, phrase: meeting room 2, tags: [room],
+     descriptions: [meeting room 2, meeting room two, the second meeting room]}
+  - {name: server_room, phrase: the server room, tags: [room],
+     descriptions: [the server room, the data closet, the machine room]}
+  - {name: printer_room, phrase: the printer room, tags: [room],
+     descriptions: [the printer room, the copy room, the printers]}
+  - {name: mail_room, phrase: the mail room, tags: [room],
+     descriptions: [the mail room, the post room, the mailboxes]}
+  - {name: manager_office, phrase: the manager's office, tags: [room],
+     descriptions: [the manager's office, the boss's office, the corner office]}
+  - {name: restroom, phrase: the restroom, tags: [room],
+     descriptions: [the restroom, the toilets, the bathroom]}
+  - {name: elevator, phrase: the elevator, tags: [room],
+     descriptions: [the elevator, the lift]}
+structures:
+  - {name: visit, template: "F a"}
+  - {name: sequenced_visit, template: "F(a & F b)"}
+  - {name: visit_and_avoid, template: "F a & G !b"}
+  - {name: avoid_until, template: "!a U b"}
+  - {name: patrol, template: "G F a & G F b"}
+  - {name: response, template: "G(a -> F b)"}

@@ -1,0 +1,114 @@
+"""Lifted corpus synthesis: real commands from the source domains, lifted by the grounder.
+
+For each source domain the ordinary synthesis pipeline (back-translation + the
+rules paraphraser) writes commands over the domain's own APs and structures;
+a pseudo-domain of generic referring expressions (:mod:`.nouns`) does the same
+over every pattern of the library.  Each row is then lifted by :func:`.grounding.lift`
+with its own domain, exactly as a command is lifted at translation time, and its
+formula is rewritten over the placeholders.  Rows whose formula names something
+the grounder did not find (typo noise, a verb-only mention) are dropped and
+counted, so the model only learns from inputs the grounder can produce.
+"""
+
+from __future__ import annotations
+
+import random
+from collections import Counter
+from dataclasses import dataclass, field
+
+from ..domain import Domain, load_domain
+from ..domain.loader import domain_from_dict
+from ..ltl.ast import atoms
+from .grounding import GroundingError, lift, lift_formula
+from .nouns import generic_domain_dict
+from .patterns import MAX_REFERENCES, PATTERNS, lifted_domain, pattern_slots
+
+
+@dataclass
+class LiftedCorpusReport:
+    sources: list = field(default_factory=list)
+    rows: int = 0
+    rows_by_source: dict = field(default_factory=dict)
+    rows_by_pattern: dict = field(default_factory=dict)
+    dropped: dict = field(default_factory=dict)
+
+
+def generic_domain() -> Domain:
+    """The generic pseudo-domain with every library pattern as a structure."""
+    structures = [{"name": n, "template": t} for n, t in PATTERNS]
+    return domain_from_dict(generic_domain_dict(structures))
+
+
+def _sample_formulas(domain: Domain, per_pattern: int, rng: random.Random) -> list:
+    out = []
+    for s in domain.structures:
+        assignments = s.assignments()
+        rng.shuffle(assignments)
+        out.extend(s.instantiate(a) for a in assignments[:per_pattern])
+    return out
+
+
+def lift_rows(rows: list[dict], domain: Domain, report: LiftedCorpusReport, max_rows: int,
+              rng: random.Random) -> list[dict]:
+    """Lifted ``{"natural", "raw_ltl", "source"}`` rows of one domain's synthesized rows."""
+    lifted_dom = lifted_domain()
+    out, dropped = [], Counter()
+    rows = list(rows)
+    rng.shuffle(rows)
+    for row in rows:
+        if len(out) >= max_rows:
+            break
+        f = domain.parse(row["raw"], "raw")
+        cmd = lift(row["natural"], domain)
+        if cmd.problems:
+            dropped["ambiguous or unknown mention"] += 1
+            continue
+        if set(cmd.mapping.values()) != atoms(f) or cmd.references > MAX_REFERENCES:
+            dropped["mentions differ from the formula's APs"] += 1
+            continue
+        try:
+            g = lift_formula(f, cmd.mapping)
+        except GroundingError:
+            dropped["mentions differ from the formula's APs"] += 1
+            continue
+        out.append({"natural": cmd.text, "raw_ltl": lifted_dom.print(g, "raw"), "source": domain.name})
+    for k, v in dropped.items():
+        report.dropped[f"{domain.name}: {k}"] = v
+    return out
+
+
+def synthesize_lifted(sources: list[str], *, seed: int = 0, per_pattern: int = 40, per_sentence: int = 10,
+                      max_rows_per_source: int = 5000, progress: bool = False) -> tuple[list[dict], LiftedCorpusReport]:
+    """The lifted training corpus from the named source domains (names or YAML paths) and the
+    generic references.  Deterministic under ``seed``."""
+    from ..synthesis import SynthesisConfig, synthesize
+
+    rng = random.Random(seed)
+    report = LiftedCorpusReport(sources=list(sources))
+    cfg = SynthesisConfig(paraphraser="rules", per_sentence=per_sentence, seed=seed)
+    rows: list[dict] = []
+    for name in sources:
+        dom = load_domain(name)
+        synth, _ = synthesize(dom, cfg, progress=progress)
+        rows.extend(lift_rows(synth, dom, report, max_rows_per_source, rng))
+    gen = generic_domain()
+    synth, _ = synthesize(gen, cfg, progress=progress, formulas=_sample_formulas(gen, per_pattern, rng))
+    rows.extend(lift_rows(synth, gen, report, max_rows_per_source, rng))
+    seen, unique = set(), []
+    for r in rows:
+        key = (r["natural"], r["raw_ltl"])
+        if key not in seen:
+            seen.add(key)
+            unique.append(r)
+    lifted_dom = lifted_domain()
+    report.rows = len(unique)
+    report.rows_by_source = dict(Counter(r["source"] for r in unique))
+    by_pattern = Counter()
+    for r in unique:
+        s = lifted_dom.structure_of(lifted_dom.parse(r["raw_ltl"]))
+        by_pattern[s.name if s else "other"] += 1
+    report.rows_by_pattern = dict(by_pattern)
+    return unique, report
+
+
+__all__ = ["LiftedCorpusReport", "generic_domain", "lift_rows", "synthesize_lifted", "pattern_slots"]
