@@ -11,8 +11,13 @@ HELP = "fine-tune a seq2seq translator (embedded MiniLM or any seq2seq model) on
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--domain", required=True, help="drone, cleanup, pick, or a domain name from config/domains")
-    p.add_argument("--train", required=True, type=Path, metavar="FILE.jsonl", help="rows with 'natural' and 'canonical' or 'raw_ltl'")
+    p.add_argument("--domain", help="drone, cleanup, pick, or a domain name from config/domains (required unless --lifted)")
+    p.add_argument("--train", type=Path, metavar="FILE.jsonl",
+                   help="rows with 'natural' and 'canonical' or 'raw_ltl' (required unless --lifted)")
+    p.add_argument("--lifted", action="store_true",
+                   help="train one domain-independent lifted model on a corpus synthesized from --domains "
+                        "and the pattern library; it translates for any domain (translate --domain D)")
+    p.add_argument("--domains", nargs="+", metavar="D", help="with --lifted: source domains (names or YAML paths)")
     p.add_argument("--out", required=True, type=Path, metavar="MODEL_DIR", help="where to save the model")
     p.add_argument("--base-model", default="embedded", help="'embedded' (MiniLM, offline), a model folder or a hub id")
     p.add_argument("--labels", choices=["raw", "canonical"], default="raw", help="decoder target syntax")
@@ -38,6 +43,13 @@ def run(args: argparse.Namespace) -> int:
     from ..domain import DomainError
     from ..translation import ModelLoadError, TrainConfig, train
 
+    if args.lifted:
+        from .lifted_train import run_lifted
+
+        return run_lifted(args)
+    if not args.domain or not args.train:
+        print("error: --domain and --train are required (or --lifted --domains D ...)", file=sys.stderr)
+        return 2
     cfg = TrainConfig(domain=args.domain, train_file=args.train, out_dir=args.out, base_model=args.base_model,
                       labels=args.labels, max_steps=args.max_steps, max_minutes=args.max_minutes,
                       batch_size=args.batch_size, decoder_layers=args.decoder_layers, seed=args.seed, num_threads=args.threads,

@@ -26,6 +26,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--threshold", type=float, default=0.5, help="confidence below which the status is 'clarify'")
     p.add_argument("--input", type=Path, metavar="F.jsonl", help="rows with 'natural'")
     p.add_argument("--output", type=Path, metavar="F.jsonl", help="one result row per input row (default stdout)")
+    p.add_argument("--domain", help="target domain (name in config/domains or a YAML path); needed by a lifted model "
+                                    "(train --lifted), which works for domains it was never trained on")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -39,7 +41,7 @@ def run(args: argparse.Namespace) -> int:
         cfg = TranslatorConfig(decoding=args.decoding, top_k=args.top_k, beam_size=args.beam_size or args.top_k,
                                confidence_threshold=args.threshold, num_threads=args.threads,
                                batch_size=args.batch_size).validate()
-        tr = Translator.load(args.model, cfg)
+        tr = Translator.load(args.model, cfg, args.domain)
         texts = [args.text] if args.input is None else [str(r.get("natural", "")) for r in read_jsonl(args.input)]
     except ModelLoadError as e:
         print(f"error: {e}", file=sys.stderr)

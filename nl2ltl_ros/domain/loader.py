@@ -61,7 +61,12 @@ _CACHE: dict[Path, Domain] = {}
 
 
 def load_domain(name_or_path: Union[str, Path]) -> Domain:
-    """A domain by name (``drone``) or by path to its YAML file (cached)."""
+    """A domain by name (``drone``) or by path to its YAML file (cached).  ``lifted`` is the
+    built-in pattern library over placeholders (:mod:`nl2ltl_ros.lifted.patterns`)."""
+    if str(name_or_path) == "lifted":
+        from ..lifted.patterns import lifted_domain
+
+        return lifted_domain()
     p = Path(name_or_path)
     if p.suffix not in (".yaml", ".yml"):
         p = domains_dir() / f"{name_or_path}.yaml"

@@ -61,11 +61,18 @@ class Translator:
             self.threshold = threshold_for_error_rate(cal["risk_coverage"], self.config.target_error_rate)
 
     @classmethod
-    def load(cls, model_dir: Union[str, Path], config: Optional[TranslatorConfig] = None) -> "Translator":
+    def load(cls, model_dir: Union[str, Path], config: Optional[TranslatorConfig] = None,
+             domain: Union[str, Path, None] = None, *, lifted_inner: bool = False) -> "Translator":
+        """``domain`` is used by lifted models only (any domain name or YAML path), which
+        load as a :class:`~.lifted_model.LiftedTranslator`; ``lifted_inner`` loads one's bare seq2seq."""
         config = (config or TranslatorConfig()).validate()
         p = Path(model_dir)
         check_model_dir(p)
         manifest = Manifest.read(p)
+        if manifest.domain == "lifted" and not lifted_inner:
+            from .lifted_model import LiftedTranslator
+
+            return LiftedTranslator.load(p, config, domain)  # type: ignore[return-value]
         try:
             import torch
             from transformers import AutoModelForSeq2SeqLM, AutoTokenizer
