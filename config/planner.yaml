@@ -24,4 +24,5 @@
     segment_constraints: true
     continuous_semantics: true
     coarse_factor: 4          # coarse-to-fine: schedule from a T/4-step plan (0: off)
-    coarse_time_share: 0.3
+    coarse_time_share: 0.15
+    refine_time_share: 0.2    # the MILP restricted to the coarse schedule: its best plan after this share

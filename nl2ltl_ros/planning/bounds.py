@@ -17,9 +17,11 @@ plan that starts and ends at rest (``hover`` lasso, start velocity 0):
 
 Hence ``J ≥ Σ_i 2·C_i / ((T−1)·dt)`` with ``C_i`` the least ``(Σ_j √D_j)²``
 over 1D paths from the start through the (closed) intervals of the boxes the
-formula must visit in order (``F χ``, ``F(χ ∧ F ψ)``, ``… U ψ``: the positive box atoms of each
-propositional target, intersected).  Each top-level conjunct gives a bound;
-the largest is used.  Targets that are not boxes are skipped (still valid).
+formula must visit in order (``F χ``, ``F(χ ∧ F ψ)``, ``… U ψ``, ``G F χ``: the positive box
+atoms of each propositional target, intersected).  Each top-level conjunct gives a bound,
+and so does the any-order sweep over the targets of all conjuncts (``F a & F b & F c``);
+the largest is used.  Free loops and ``G F`` cycles: see :func:`effort_lower_bound`.
+Targets that are not boxes are skipped (still valid).
 """
 
 from __future__ import annotations
@@ -90,20 +92,88 @@ def _legs_cost(p0: float, intervals: list[tuple[float, float]]) -> float:
     return float(best)
 
 
-def effort_lower_bound(formula: Formula, world: World, start: np.ndarray, horizon: int, dt: float) -> float:
-    """Lower bound on ``dt·Σ||u||_1`` for hover-terminated plans from rest at ``start (3,)``."""
+def _sweep_cost(p0: float, intervals: list[tuple[float, float]]) -> float:
+    """``min (Σ_j √D_j)²`` over 1D paths from ``p0`` that touch every interval, in any order.
+
+    A path touches ``[lo_j, hi_j]`` iff its range ``[m, M]`` has ``m ≤ hi_j`` and ``M ≥ lo_j``,
+    so the cheapest is one sweep to one end of ``[min(p0, min hi), max(p0, max lo)]`` and on
+    to the other (two legs), or a single leg when ``p0`` already is one end."""
+    m = min(p0, min(hi for _, hi in intervals))
+    big = max(p0, max(lo for lo, _ in intervals))
+    span = big - m
+    return float(min((np.sqrt(p0 - m) + np.sqrt(span)) ** 2, (np.sqrt(big - p0) + np.sqrt(span)) ** 2))
+
+
+def _responses(formula: Formula) -> dict:
+    """``G (p -> F q)`` conjuncts with propositional ``p``, ``q``: p → [q, …]."""
+    out: dict = {}
+    for c in conjuncts(formula):
+        if isinstance(c, Unary) and c.op is Op.GLOBALLY and isinstance(c.operand, Binary) \
+                and c.operand.op is Op.IMPLIES and is_propositional(c.operand.left):
+            g = c.operand.right
+            if isinstance(g, Unary) and g.op is Op.FINALLY and is_propositional(g.operand):
+                out.setdefault(c.operand.left, []).append(g.operand)
+    return out
+
+
+def _targets(formula: Formula) -> tuple[list[list[Formula]], list[Formula]]:
+    """Ordered visit sequences (top-level ``F`` chains, ``U`` right sides, ``G F`` operands,
+    extended by the responses ``G (p -> F q)`` their visits trigger) and the propositional
+    targets a lasso's loop must visit again and again (``G F`` operands, response cycles)."""
+    chains, cycle = [], []
+    for c in conjuncts(formula):
+        if isinstance(c, Unary) and c.op is Op.FINALLY:
+            chains.append(_sequence(c.operand))
+        elif isinstance(c, Binary) and c.op is Op.UNTIL and is_propositional(c.right):
+            chains.append([c.right])
+        elif isinstance(c, Unary) and c.op is Op.GLOBALLY and isinstance(c.operand, Unary) \
+                and c.operand.op is Op.FINALLY and is_propositional(c.operand.operand):
+            chains.append([c.operand.operand])
+            cycle.append(c.operand.operand)
+    resp = _responses(formula)
+    for chain in list(chains):
+        if not chain or chain[-1] not in resp:
+            continue
+        seq = list(chain)
+        while seq[-1] in resp and len(seq) < len(chain) + 4:  # a visit of p forces a later visit of q
+            nxt = resp[seq[-1]][0]
+            if nxt in seq:  # p → F q → F p …: both recur forever, so the loop holds them
+                cycle += [t for t in seq[seq.index(nxt):] if t not in cycle]
+                break
+            seq.append(nxt)
+        chains.append(seq)
+    return chains, cycle
+
+
+def effort_lower_bound(formula: Formula, world: World, start: np.ndarray, horizon: int, dt: float,
+                       hover: bool = True) -> float:
+    """Lower bound on ``dt·Σ||u||_1`` for plans from rest at ``start (3,)``.
+
+    Every visit happens at a knot ``k ≤ T−1``, so within ``τ = (T−1)·dt``.  ``hover`` plans end at
+    rest: each monotone leg of ``D_j`` in ``t_j`` costs ``≥ 2·D_j/t_j``, giving ``2·C/τ``.  A free
+    loop may end moving, so its last leg costs only ``≥ D/t``: ``C/τ``.  ``C`` (per axis, summed) is
+    the largest of the ordered-chain costs (:func:`_legs_cost`) and the any-order sweep over all
+    targets (:func:`_sweep_cost`).  The loop of a lasso is periodic and must touch every ``G F``
+    target each period: per axis two legs across their span ``R``, ``≥ 8·R/(T·dt)``.
+    """
     if horizon < 2:
         return 0.0
+    tau = (horizon - 1) * dt
+    factor = 2.0 if hover else 1.0
+    chains, cycle = _targets(formula)
     best = 0.0
-    for c in conjuncts(formula):
-        seq: list[Formula] = []
-        if isinstance(c, Unary) and c.op is Op.FINALLY:
-            seq = _sequence(c.operand)
-        elif isinstance(c, Binary) and c.op is Op.UNTIL and is_propositional(c.right):
-            seq = [c.right]
+    boxes_all = []
+    for seq in chains:
         boxes = [b for b in (_box(t, world) for t in seq) if b is not None]
-        if not boxes:
-            continue
-        cost = sum(_legs_cost(float(start[i]), [(b[0][i], b[1][i]) for b in boxes]) for i in range(3))
-        best = max(best, 2.0 * cost / ((horizon - 1) * dt))
+        boxes_all += boxes
+        if boxes:
+            cost = sum(_legs_cost(float(start[i]), [(b[0][i], b[1][i]) for b in boxes]) for i in range(3))
+            best = max(best, factor * cost / tau)
+    if len(boxes_all) > 1:
+        cost = sum(_sweep_cost(float(start[i]), [(b[0][i], b[1][i]) for b in boxes_all]) for i in range(3))
+        best = max(best, factor * cost / tau)
+    loop_boxes = [b for b in (_box(t, world) for t in cycle) if b is not None]
+    if len(loop_boxes) > 1:
+        span = sum(max(0.0, max(b[0][i] for b in loop_boxes) - min(b[1][i] for b in loop_boxes)) for i in range(3))
+        best = max(best, 8.0 * span / (horizon * dt))
     return best

@@ -48,7 +48,8 @@ class PlannerConfig:
     of r·dt, then solve the full MILP with its binaries restricted to windows
     around that plan's schedule, falling back to the unrestricted MILP when
     that fails (see :mod:`.refine`); ``coarse_time_share`` of ``time_limit``
-    bounds the coarse plan.  0 or 1: off.
+    bounds the coarse plan and ``refine_time_share`` the restricted MILP (its
+    best plan at that point is returned, FEASIBLE unless a bound certifies it).  0 or 1: off.
     ``loop``: ``free`` lets the solver pick the loop-back step (λ, T binaries);
     ``hover`` fixes it to T-1 (the plan ends hovering); ``auto`` tries
     ``hover`` first and falls back to ``free`` when that is infeasible.
@@ -76,7 +77,8 @@ class PlannerConfig:
     segment_constraints: bool = field(default=True, metadata=meta("Constrain the straight segments between knots too"))
     continuous_semantics: bool = field(default=True, metadata=meta("X-free formulas: hold the formula on the continuous path between knots too, not only at the knots"))
     coarse_factor: int = field(default=4, metadata=meta("Plan first with T/r steps of r*dt and solve the full MILP near that schedule (0 or 1: off)", 0, 20))
-    coarse_time_share: float = field(default=0.3, metadata=meta("Share of time_limit the coarse plan may use", 0.01, 0.99))
+    coarse_time_share: float = field(default=0.15, metadata=meta("Share of time_limit the coarse plan may use", 0.01, 0.99))
+    refine_time_share: float = field(default=0.2, metadata=meta("Share of time_limit the MILP restricted to the coarse schedule may use before its best plan is taken", 0.01, 0.99))
 
     def __post_init__(self) -> None:
         self.start = [float(v) for v in (self.start or [])]
@@ -102,8 +104,9 @@ class PlannerConfig:
             out.append(f"loop must be one of {', '.join(LOOPS)}, got {self.loop!r}")
         if int(self.coarse_factor) != self.coarse_factor or self.coarse_factor < 0:
             out.append(f"coarse_factor must be an integer >= 0, got {self.coarse_factor!r}")
-        if not 0 < self.coarse_time_share < 1:
-            out.append(f"coarse_time_share must be in (0, 1), got {self.coarse_time_share!r}")
+        for share in ("coarse_time_share", "refine_time_share"):
+            if not 0 < getattr(self, share) < 1:
+                out.append(f"{share} must be in (0, 1), got {getattr(self, share)!r}")
         if self.dense_samples < 1:
             out.append("dense_samples must be >= 1")
         named = {q.split(" ")[0] for q in out}  # fields the checks above already reported

@@ -234,10 +234,10 @@ def build(formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarray, ho
     for obs in world.obstacles:
         b.obstacle(obs)
     x0 = np.asarray(x0, float)
-    if effort_cut and hover and not np.any(x0[6:]):  # a valid cut on the objective (see .bounds)
+    if effort_cut and hover and not np.any(x0[6:9]):  # a valid cut (see .bounds; on free loops it slows HiGHS)
         from .bounds import effort_lower_bound
 
-        lb = effort_lower_bound(formula, world, x0[:3], b.T, cfg.dt)
+        lb = effort_lower_bound(formula, world, x0[:3], b.T, cfg.dt, hover=hover)
         if lb > 0:
             b.opti.subject_to(b.objective >= lb * (1 - 1e-6))
     root = b.enc(formula)

@@ -148,7 +148,8 @@ class Planner:
                 coarse = Planner(ccfg, self.world, self.dynamics).plan(formula, start=x0)
             if coarse.ok:
                 hover = coarse.loop_index == ccfg.horizon - 1
-                out = self._solve(formula, cfg, x0, hover, deadline, timing, coarse)
+                share = min(deadline, time.perf_counter() + cfg.refine_time_share * cfg.time_limit)
+                out = self._solve(formula, cfg, x0, hover, share, timing, coarse)
                 if out.outcome in (Outcome.OPTIMAL, Outcome.FEASIBLE, Outcome.BUILD_FAILED):
                     return _Attempt(out, hover, refined=out.outcome is not Outcome.BUILD_FAILED)
                 note = f" (the coarse-to-fine shortcut found none: {out.outcome.value})"
@@ -227,13 +228,13 @@ class Planner:
     def _lower_bound(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, out) -> float:
         """The best proven bound: the solver's (full models only) or the geometric effort bound.
 
-        The effort bound holds for hover-terminated plans from rest; with ``loop: auto`` a hover
-        plan is tried first, so it bounds the hover problem the plan solves."""
+        Both bound the problem the plan solves: with ``loop: auto`` that is the hover problem when
+        the plan hovers (hover is tried first), else the free-loop one."""
         lb = out.dual_bound if math.isfinite(out.dual_bound) else 0.0
-        if hover and not np.any(x0[6:]):
+        if not np.any(x0[6:9]):
             from .bounds import effort_lower_bound
 
-            lb = max(lb, effort_lower_bound(formula, self.world, x0[:3], cfg.horizon, cfg.dt))
+            lb = max(lb, effort_lower_bound(formula, self.world, x0[:3], cfg.horizon, cfg.dt, hover=hover))
         return lb if lb > 0 else math.nan
 
     @staticmethod

@@ -117,8 +117,8 @@ class CellGraph:
     ``m``), and the valuation at each sample is the valuation of its whole cell.
     So a point on the face ``z = 3`` between two floors is in both, as for the
     verifier.  Cells next to each other in this refined grid (26-neighbourhood,
-    so a path through an edge or a corner is never missed) touch; cells in an
-    obstacle's interior are removed.  Used only to *prove* unsatisfiability, so
+    so a path through an edge or a corner is never missed) touch; cells in a
+    (closed) obstacle are removed, as the path keeps ``margin`` away from them.  Used only to *prove* unsatisfiability, so
     it errs permissive.
     """
 
@@ -142,7 +142,7 @@ class CellGraph:
         pts = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
         free = np.ones(len(pts), bool)
         for o in world.obstacles:
-            free &= ~o.contains(pts, -BOUNDARY_TOL)  # an obstacle's surface may be touched
+            free &= ~o.contains(pts, BOUNDARY_TOL)  # the MILP keeps the path margin away from obstacles
         self.free = free.reshape(self.shape)
         sub = World(world.name, world.lower, world.upper, {n: world.regions[n] for n in self.names})
         self.vals = sub.valuations(pts)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from nl2ltl_ros.ltl.infix import parse_infix
-from nl2ltl_ros.planning.bounds import _legs_cost, effort_lower_bound
+from nl2ltl_ros.planning.bounds import _legs_cost, _sweep_cost, effort_lower_bound
 from nl2ltl_ros.planning.dynamics import start_state
 from nl2ltl_ros.planning.encoding import build
 from nl2ltl_ros.planning.solve import Outcome, solve
@@ -50,4 +50,31 @@ def test_bound_below_the_true_optimum(text):
     out = solve(build(f, w, cfg, x0, hover=True, effort_cut=False), cfg, 30.0)
     assert out.outcome is Outcome.OPTIMAL
     lb = effort_lower_bound(f, w, w.start, cfg.horizon, cfg.dt)
+    assert 0 < lb <= out.objective + 1e-6
+
+
+@pytest.mark.parametrize("p0, ivs", [
+    (6.0, [(8, 12), (0, 4)]), (0.0, [(5, 6), (1, 2), (3, 4)]), (3.0, [(2, 4), (0, 1), (7, 8)]), (5.0, [(1, 9)]),
+])
+def test_sweep_cost_is_the_minimum_over_visiting_orders(p0, ivs):
+    best = min(brute_legs(p0, list(order), n=9) for order in itertools.permutations(ivs))
+    assert _sweep_cost(p0, ivs) <= best + 1e-9
+    assert _sweep_cost(p0, ivs) >= best - 0.5  # and close to it (grid brute force is coarse)
+
+
+@pytest.mark.parametrize("text, hover", [
+    ("F a & F b & F c", True),          # any order: the sweep bound
+    ("G F a & G F b", False),           # patrol: the cycle bound, free loop
+    ("F b & G F a & G F c", False),
+    ("F ( a & F b )", False),           # free-loop form of the ordered bound
+    ("G ( a -> F b ) & F a", True),     # a response extends the chain a, b
+    ("G ( a -> F b ) & G ( b -> F a ) & F a", False),  # mutual response: a and b recur (cycle)
+])
+def test_any_order_and_loop_bounds_below_the_true_optimum(text, hover):
+    w = corridor()
+    cfg = small_config(horizon=12, dt=1.0, mip_gap=0.0, max_improving_solutions=0)
+    f = parse_infix(text)
+    out = solve(build(f, w, cfg, start_state(w.start), hover=hover, effort_cut=False), cfg, 60.0)
+    assert out.outcome is Outcome.OPTIMAL, out.message
+    lb = effort_lower_bound(f, w, w.start, cfg.horizon, cfg.dt, hover=hover)
     assert 0 < lb <= out.objective + 1e-6
