@@ -43,6 +43,7 @@ HOSTILE_COMMANDS = [
     ('{"a":' * 200000, None, "too long"),  # 1 MB: refused before parsing
     ('{"a":' * 2000, None, "nested deeper"),
     ('{"id":"deep1","command":' + "[" * 5000, "deep1", "nested deeper"),
+    ('{"command":' + "[" * 40 + "]" * 40 + ', "id":"late1"}', "late1", "nested deeper"),  # id after the deep part
     ('{"id":' + "9" * 5001 + ',"command":"go"}', None, "malformed JSON"),
     ('{"id":"nan1","command":NaN}', "nan1", "NaN"),
 ]
