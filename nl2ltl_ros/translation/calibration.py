@@ -23,7 +23,9 @@ from __future__ import annotations
 import math
 from typing import Optional, Sequence
 
-T_MIN, T_MAX = 0.25, 20.0
+# T >= 1: the fit may soften, never sharpen.  The validation split is synthetic and easier than
+# real commands (often 100% right), so a fitted T < 1 would make real answers more overconfident.
+T_MIN, T_MAX = 1.0, 20.0
 
 
 def confidence(scores: Sequence[float], temperature: float = 1.0, single_beam: bool = False) -> float:

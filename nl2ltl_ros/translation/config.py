@@ -52,6 +52,10 @@ class TrainConfig:
     validation_fraction: float = 0.1
     max_validation_rows: int = 400
     patience: int = 4                   # evaluations without a new best before stopping
+    # bfloat16 autocast for training matmuls: 1.3-2.6x faster steps measured on a CPU with AMX
+    # (None = on where the hardware has fast bf16).  Off by default: Table I's figures are
+    # float32.  Saved weights and inference stay float32 either way.
+    bf16: Optional[bool] = False
     max_minutes: Optional[float] = None  # wall-clock budget; training stops cleanly when spent
     seed: int = 0
     batch_size: int = 32

@@ -89,6 +89,34 @@ def _encode_rows(examples, tokenizer, codec, domain, syntax, scheme, max_source_
              "labels": codec.encode(domain.print(ex.formula, syntax))} for ex in examples]
 
 
+def _autocast_trainer(base):
+    """A Trainer whose forward passes run under bfloat16 autocast on the model's device."""
+    import torch
+
+    class AutocastTrainer(base):
+        def compute_loss(self, model, inputs, *a, **kw):
+            device = next(model.parameters()).device.type
+            with torch.autocast(device_type=device, dtype=torch.bfloat16):
+                return super().compute_loss(model, inputs, *a, **kw)
+
+    return AutocastTrainer
+
+
+def _use_bf16(wanted: Optional[bool], model) -> bool:
+    """bfloat16 autocast where asked (True), or (None) where the hardware has fast bf16 matmuls."""
+    if wanted is not None:
+        return wanted
+    import torch
+
+    if torch.cuda.is_available():
+        return torch.cuda.is_bf16_supported()
+    try:
+        flags = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return False
+    return " amx_bf16" in flags or " avx512_bf16" in flags
+
+
 def _budget(cfg: TrainConfig, n_train: int) -> Budget:
     """The step budget: max_steps, else epochs, else derived from the corpus size."""
     if cfg.max_steps is None and cfg.epochs is None:
@@ -142,6 +170,7 @@ def train(config: TrainConfig, callbacks: Sequence = ()) -> TrainResult:
     budget = _budget(cfg, len(encoded))
 
     scratch = Path(cfg.out_dir) / "_trainer"
+    bf16 = _use_bf16(cfg.bf16, model)
     args = TrainingArguments(
         output_dir=str(scratch), per_device_train_batch_size=cfg.batch_size,
         max_steps=budget.ceiling, learning_rate=cfg.learning_rate,
@@ -159,9 +188,10 @@ def train(config: TrainConfig, callbacks: Sequence = ()) -> TrainResult:
 
         scorer = lambda: exact_and_loss(model, tokenizer, [r["input_ids"] for r in val],  # noqa: E731
                                         [r["labels"] for r in val], codec, max_label + 1)
-        extra.append(make_callback(scorer, budget, cfg.patience, history, keep_best))
-    trainer = Trainer(model=model, args=args, train_dataset=encoded, data_collator=_Batches(tokenizer.pad_token_id),
-                      callbacks=[time_budget] + extra)
+        extra.append(make_callback(scorer, budget, cfg.patience, history, keep_best, tolerance=1.0 / len(val)))
+    trainer_cls = _autocast_trainer(Trainer) if bf16 else Trainer
+    trainer = trainer_cls(model=model, args=args, train_dataset=encoded, data_collator=_Batches(tokenizer.pad_token_id),
+                          callbacks=[time_budget] + extra)
     t0 = time.monotonic()
     out = trainer.train()
     seconds = time.monotonic() - t0

@@ -85,14 +85,18 @@ class ValidationHistory:
                 "points": [{"step": s, "exact": round(e, 4), "loss": round(l, 4)} for s, e, l in self.points]}
 
 
-def better(exact: float, loss: float, best_exact: float, best_loss: float, min_delta: float = 1e-4) -> bool:
-    """Higher exact match wins; at equal exact match, a lower validation loss (by 2%) wins."""
-    if exact > best_exact + min_delta:
+def better(exact: float, loss: float, best_exact: float, best_loss: float, tolerance: float = 0.0,
+           max_exact: float = -1.0) -> bool:
+    """Higher exact match wins.  Within ``tolerance`` (one validation row) of the highest exact match
+    seen, a validation loss 2% lower wins: once a synthetic split is (nearly) all right, exact match
+    no longer tells checkpoints apart, and the loss still falls while the model generalises."""
+    if exact > best_exact + tolerance + 1e-9:
         return True
-    return abs(exact - best_exact) <= min_delta and loss < 0.98 * best_loss
+    return exact >= max(best_exact, max_exact) - tolerance - 1e-9 and loss < 0.98 * best_loss
 
 
-def make_callback(scorer, budget: Budget, patience: int, history: ValidationHistory, on_best):
+def make_callback(scorer, budget: Budget, patience: int, history: ValidationHistory, on_best,
+                  tolerance: float = 0.0):
     """A ``TrainerCallback`` that calls ``scorer() -> (exact, loss)`` every ``budget.eval_every``
     steps, ``on_best(step)`` on each new best, and stops training after ``patience`` evaluations
     without one (never before ``budget.floor``)."""
@@ -107,8 +111,9 @@ def make_callback(scorer, budget: Budget, patience: int, history: ValidationHist
             if step % budget.eval_every and step < state.max_steps:
                 return control
             exact, loss = scorer()
+            top = max([e for _, e, _ in history.points], default=-1.0)
             history.points.append((step, exact, loss))
-            if better(exact, loss, history.best_exact, history.best_loss):
+            if better(exact, loss, history.best_exact, history.best_loss, tolerance, top):
                 history.best_step, history.best_exact, history.best_loss = step, exact, loss
                 self.since_best = 0
                 on_best(step)

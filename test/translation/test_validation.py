@@ -124,7 +124,7 @@ def test_training_saves_a_calibration_and_the_translator_uses_it(tmp_path, group
                             batch_size=8, learning_rate=1e-3, encoder_layers=1, decoder_layers=1,
                             validation_fraction=0.25, progress=False))
     cal = res.manifest.calibration
-    assert cal["n"] == res.manifest.data["validation_rows"] and 0.25 <= cal["temperature"] <= 20.0
+    assert cal["n"] == res.manifest.data["validation_rows"] and 1.0 <= cal["temperature"] <= 20.0
     assert cal["risk_coverage"][-1][1] == 1.0  # the last row accepts everything
     plain = Translator.load(res.model_dir, TranslatorConfig(calibrated=False))
     tempered = Translator.load(res.model_dir, TranslatorConfig(target_error_rate=0.5))
@@ -133,3 +133,19 @@ def test_training_saves_a_calibration_and_the_translator_uses_it(tmp_path, group
     assert a.formula == b.formula  # tempering changes the confidence, never the answer
     if cal["temperature"] != 1.0 and len(a.candidates) > 1:
         assert a.confidence != pytest.approx(b.confidence)
+
+
+def test_a_saturated_split_is_decided_by_the_loss_within_one_row():
+    budget = Budget(floor=10, ceiling=100, eval_every=10)
+    scores = [(0.9, 0.5), (1.0, 0.3), (0.99, 0.2), (0.99, 0.1), (0.98, 0.05), (0.99, 0.099), (0.99, 0.1)]
+    it = iter(scores)
+    history, bests = ValidationHistory(), []
+    cb = make_callback(lambda: next(it), budget, 2, history, bests.append, tolerance=0.01)
+    state, control = SimpleNamespace(global_step=0, max_steps=100), SimpleNamespace(should_training_stop=False)
+    for step in range(1, 101):
+        state.global_step = step
+        cb.on_step_end(None, state, control)
+        if control.should_training_stop:
+            break
+    # 30, 40: one row below the top (1.0) with a lower loss; 50: two rows below; 60: loss not 2% lower
+    assert bests == [10, 20, 30, 40] and state.global_step == 60
