@@ -9,6 +9,7 @@ status, reason, times and model sizes.  Writes ``results.json``, ``table.md`` an
 
     nice python benchmarks/planner_bench.py                 # full run
     nice python benchmarks/planner_bench.py --sample 3 --horizons 20 40 --full-horizon 0   # quick
+    nice python benchmarks/planner_bench.py --world drone_walls --out benchmarks/results/planner_walls
     python benchmarks/planner_bench.py --replot           # table + plot from results.json
 """
 
@@ -159,6 +160,8 @@ def plot(summary: dict, path: Path) -> None:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--data", default=DATA)
+    ap.add_argument("--world", default="drone", help="world name (config/worlds/NAME.yaml)")
+    ap.add_argument("--limit", type=int, default=0, help="only the first N formulas of the full-horizon run (0: all)")
     ap.add_argument("--horizons", type=int, nargs="+", default=[20, 40, 80])
     ap.add_argument("--full-horizon", type=int, default=40, help="run all formulas at this T (0: none)")
     ap.add_argument("--sample", type=int, default=12, help="formulas per structure at the other horizons")
@@ -182,14 +185,15 @@ def main(argv=None) -> int:
     rng = random.Random(args.seed)
     sample = [f for s in sorted(by_s) for f in rng.sample(by_s[s], min(args.sample, len(by_s[s])))]
     jobs = []
+    full = formulas if not args.limit else random.Random(args.seed).sample(formulas, args.limit)
     for t in args.horizons:
-        jobs += [(t, f) for f in (formulas if t == args.full_horizon else sample)]
+        jobs += [(t, f) for f in (full if t == args.full_horizon else sample)]
     records = []
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     log = (out / "records.jsonl").open("w")
     for t, f in tqdm(jobs, desc="planning", unit="formula"):
-        cfg = PlannerConfig(horizon=t, dt=args.duration / t, time_limit=args.time_limit,
+        cfg = PlannerConfig(world=args.world, horizon=t, dt=args.duration / t, time_limit=args.time_limit,
                             coarse_factor=args.coarse_factor)
         planner = Planner(cfg)
         t0 = time.perf_counter()
@@ -199,14 +203,18 @@ def main(argv=None) -> int:
                         "status": r.status.value, "reason": r.reason, "verified": r.verified,
                         "solve_time": r.solve_time, "build_time": r.build_time, "objective": r.to_dict()["objective"],
                         "num_binaries": r.num_binaries, "num_variables": r.num_variables,
-                        "loop_index": r.loop_index})
+                        "loop_index": r.loop_index, "load": os.getloadavg()[0]})
         log.write(json.dumps(records[-1]) + "\n")
         log.flush()
     log.close()
     summary = summarize(records)
+    loads = [r["load"] for r in records]
     meta = {"cpu": platform.processor() or platform.machine(), "cores": os.cpu_count(), "args": vars(args),
+            "load_mean": float(np.mean(loads)), "load_max": float(max(loads)),
             "config": PlannerConfig().to_dict()}
     text, full, samp = report(records, args.full_horizon)
+    text += (f"\nWorld `{args.world}`; load average during the run {meta['load_mean']:.1f} mean, "
+             f"{meta['load_max']:.1f} max, on {meta['cores']} cores.\n")
     text += compare_objectives(records, Path(args.compare), out)
     (out / "results.json").write_text(json.dumps({"meta": meta, "summary_full": full, "summary_sample": samp,
                                                   "records": records}, indent=1))

@@ -8,7 +8,8 @@ config at T = 40 (``dt`` 0.5 s, 10 s limit).  Per family it prints and writes pl
 infeasible / timeout / error, p50 / p95 wall time and the median certified gap
 (objective / proven lower bound − 1) to ``results.json``, ``table.md`` and ``tasks.png``.
 
-    nice python benchmarks/planner_tasks.py                      # full size (what the README reports)
+    nice python benchmarks/planner_tasks.py                      # default size (what the README reports)
+    nice python benchmarks/planner_tasks.py --ap-choices 3 --dataset 540   # all dataset formulas
     nice python benchmarks/planner_tasks.py --quick              # 1 AP choice x 2 starts, 60 dataset formulas
     python benchmarks/planner_tasks.py --world drone_walls --out benchmarks/results/planner_tasks/drone_walls
     python benchmarks/planner_tasks.py --replot
@@ -213,9 +214,9 @@ def write(out: Path, records: list[dict], meta: dict) -> str:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--world", default="drone")
-    ap.add_argument("--ap-choices", type=int, default=3, help="AP choices per family")
+    ap.add_argument("--ap-choices", type=int, default=2, help="AP choices per family")
     ap.add_argument("--starts", type=int, default=4, help="start states per AP choice (kinds in turn)")
-    ap.add_argument("--dataset", type=int, default=540, help="dataset formulas from random starts (0: none)")
+    ap.add_argument("--dataset", type=int, default=120, help="dataset formulas (a random sample; 540: all) from random starts (0: none)")
     ap.add_argument("--quick", action="store_true", help="1 AP choice x 2 starts, 60 dataset formulas")
     ap.add_argument("--horizon", type=int, default=40)
     ap.add_argument("--time-limit", type=float, default=10.0)

@@ -79,6 +79,7 @@ class Model:
     knot_atoms: dict = None  # atom name → its knot membership z (T,) (binary for positive atoms)
     hover: bool = True
     knot_faces: dict = None  # atom name → (face rows, face binaries (rows, T)) of its outside side
+    obstacle_faces: list = None  # (obstacle, face rows, face binaries (rows, T)) of every obstacle
 
 
 class _Builder(RegionConstraints):
@@ -90,6 +91,7 @@ class _Builder(RegionConstraints):
         self.memo: dict = {}
         self.knot_atoms: dict = {}
         self.knot_faces: dict = {}
+        self.obstacle_faces: list = []
         self.discrete: list = []
         self.lo, self.hi = world.lower, world.upper
         self.eps = float(cfg.margin)
@@ -246,4 +248,5 @@ def build(formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarray, ho
             b.opti.subject_to(b.X[0, 0] >= b.hi[0] + 1.0)  # constant false: an infeasible model
     else:
         b.opti.subject_to(root[0] == 1)
-    return Model(b.opti, b.X, b.U, b.lam, b.objective, b.nbin, b.discrete, b.knot_atoms, hover, b.knot_faces)
+    return Model(b.opti, b.X, b.U, b.lam, b.objective, b.nbin, b.discrete, b.knot_atoms, hover, b.knot_faces,
+                 b.obstacle_faces)

@@ -101,5 +101,6 @@ class RegionConstraints:
             fb = self.binary(len(rows), T)
             o.subject_to(ca.sum1(fb).T >= 1)
             relax = ca.repmat(ca.DM(br - bot[rows]), 1, T) * (1 - fb)
+            self.obstacle_faces.append((r, rows, fb))
         for pts in (self.P, self.P1, self.P2):
             o.subject_to(ca.vec(ca.mtimes(ar, pts)) >= ca.vec(bb - relax))

@@ -12,7 +12,8 @@ schedule is close to the fine one's.  So (``coarse_factor = r``):
    the coarse plan did within ``±r`` steps of ``k``::
 
        z^a_k ≤ max{ [p^c_j ∈ a] : |k − ρ j| ≤ r }              (being inside a)
-       f^a_{i,k} ≤ max{ [a_i·p^c_j ≥ b_i] : |k − ρ j| ≤ r }     (leaving a by face i)
+       f^a_{i,k} ≤ max{ [a_i·p^c_j ≥ b_i] : |k − ρ j| ≤ r }     (leaving a by face i;
+                                                                  obstacles alike)
        λ_k ≤ [|k − ρ l^c| ≤ r]                                   (loop start)
 
    with ``ρ = T / T_c`` and ``p^c_j`` the coarse knots.  Continuous variables
@@ -91,6 +92,9 @@ def restrict_to_schedule(model: "Model", coarse: PlanResult, world: World, cfg: 
         separates = P @ r.A[rows].T >= r.b[rows][None, :] - 1e-6  # (T_c, faces)
         allow = _windows(separates, T, rho, width)  # (faces, T)
         o.subject_to(ca.vec(fb) <= ca.vec(ca.DM(allow)))
+    for r, rows, fb in model.obstacle_faces or []:  # pass each obstacle on the side the coarse plan did
+        separates = P @ r.A[rows].T >= r.b[rows][None, :] - 1e-6
+        o.subject_to(ca.vec(fb) <= ca.vec(ca.DM(_windows(separates, T, rho, width))))
     if not model.hover:
         loop = np.zeros((Tc, 1))
         loop[min(max(coarse.loop_index, 0), Tc - 1)] = 1

@@ -42,3 +42,15 @@ def test_walls_world_has_the_drone_aps_and_closed_floors():
     assert walls.in_obstacle([6.0, 4.0, 3.0]) == "slab_1_hall"  # the slab, except at the stair opening
     assert walls.in_obstacle([6.0, 7.0, 3.0]) is None
     assert walls.in_obstacle([4.0, 2.0, 1.0]) is None and walls.in_obstacle([4.0, 3.0, 1.0]) == "wall_w_mid"
+
+
+def test_coarse_to_fine_passes_obstacles_on_the_coarse_plans_side():
+    """The restricted MILP allows each obstacle face only near where it separated the coarse
+    plan, so it goes through the same doorway, and its plan is verified like any other."""
+    w = corridor(obstacles=[WALL])
+    r = Planner(small_config(horizon=20, dt=0.5, coarse_factor=4), w).plan("F b")
+    assert r.ok and r.verified and "coarse-to-fine" in r.reason, r.reason
+    _, dense = sample(r.states, r.inputs, r.dt, 50)
+    p = dense[:, :3]
+    assert not WALL.contains(p, -1e-6).any()
+    assert p[(p[:, 0] > 4.5) & (p[:, 0] < 5.5), 1].min() >= 3.0 - 1e-6
