@@ -11,7 +11,11 @@ validation split, saved in the manifest).  Reported per domain:
 * what the target-error threshold gives on golden-dev: for targets of 5% and
   10% error (set on the synthetic validation split), the error and coverage
   measured on real commands;
-* the share of errors that have confidence > 0.9.
+* the share of errors that have confidence > 0.9;
+* ``cross-fit``: what a user with a small labelled set gets from
+  ``evaluate --calibrate``: golden-dev split in two halves by utterance, the
+  temperature and the target-error table fitted on one half and measured on the
+  other, both ways, pooled.
 
     python benchmarks/calibration.py [--models-dir DIR] [--domains drone cleanup pick]
 """
@@ -31,7 +35,7 @@ sys.path.insert(0, str(REPO))
 
 from nl2ltl_ros.translation import Translator, TranslatorConfig  # noqa: E402
 from nl2ltl_ros.translation.calibration import (  # noqa: E402
-    confidence, expected_calibration_error, risk_coverage, threshold_for_error_rate,
+    calibrate, confidence, expected_calibration_error, risk_coverage, threshold_for_error_rate,
 )
 from nl2ltl_ros.translation.data import load_examples  # noqa: E402
 
@@ -81,7 +85,32 @@ def measure(model_dir: Path, data: Path) -> dict:
                 per["targets"][str(target)] = {"threshold": th, "coverage": len(acc) / len(conf),
                                                "error": 1 - sum(acc) / len(acc) if acc else None}
         out[name] = per
+    out["cross-fit"] = cross_fit(examples, scores, right)
     return out
+
+
+def cross_fit(examples, scores, right) -> dict:
+    """Two halves of golden-dev by utterance: fit on one, measure on the other, both ways."""
+    import zlib
+
+    half = [zlib.crc32(" ".join(e.natural.lower().split()).encode()) % 2 for e in examples]
+    conf, ok, temps = [0.0] * len(examples), list(right), []
+    accepted = {t: [] for t in TARGETS}
+    for fold in (0, 1):
+        fit = [i for i, h in enumerate(half) if h != fold]
+        test = [i for i, h in enumerate(half) if h == fold]
+        cal = calibrate([(scores[i], right[i], False) for i in fit])
+        temps.append(cal["temperature"])
+        for i in test:
+            conf[i] = confidence(scores[i], cal["temperature"])
+        for t in TARGETS:
+            th = threshold_for_error_rate(cal["risk_coverage"], t)
+            accepted[t] += [right[i] for i in test if conf[i] >= th]
+    targets = {str(t): {"coverage": len(a) / len(examples), "error": 1 - sum(a) / len(a) if a else None}
+               for t, a in accepted.items()}
+    return {"temperatures": temps, "ece": expected_calibration_error(conf, ok), "reliability": reliability(conf, ok),
+            "acc_at_90_coverage": accuracy_at_coverage(conf, ok, 0.9), "targets": targets,
+            "errors_above_0.9": sum(c > 0.9 for c, r in zip(conf, ok) if not r) / max(1, ok.count(False))}
 
 
 def plot(results: dict, png: Path) -> None:
@@ -98,7 +127,7 @@ def plot(results: dict, png: Path) -> None:
     for j, d in enumerate(doms):
         ax = axes[0][j]
         ax.plot([0, 1], [0, 1], "k:", lw=1)
-        for name, style in (("raw", "o-"), ("calibrated", "s-")):
+        for name, style in (("raw", "o-"), ("calibrated", "s-"), ("cross-fit", "^-")):
             rel = results[d][name]["reliability"]
             ax.plot([b["confidence"] for b in rel], [b["accuracy"] for b in rel], style,
                     label=f"{name} (ECE {100 * results[d][name]['ece']:.1f})")
@@ -119,20 +148,24 @@ def plot(results: dict, png: Path) -> None:
 
 
 def markdown(results: dict) -> str:
-    lines = ["| domain | n | exact | T | ECE raw → calibrated | acc. at 90% coverage | errors with conf > 0.9 (raw → cal.) "
-             "| target 5%: golden error / coverage | target 10%: golden error / coverage |", "|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| domain | confidence | T | ECE | acc. at 90% coverage | errors with conf > 0.9 "
+             "| target 5%: golden error / coverage | target 10%: golden error / coverage |",
+             "|---|---|---|---|---|---|---|---|"]
     for d, r in results.items():
-        tg = r["calibrated"].get("targets", {})
+        for name, label, temp in (("raw", "raw (T = 1)", "1"),
+                                  ("calibrated", "fitted on the validation split", f"{r['temperature']:.2f}"),
+                                  ("cross-fit", "fitted on the other half of golden-dev",
+                                   " / ".join(f"{t:.2f}" for t in r["cross-fit"]["temperatures"]))):
+            x = r[name]
+            tg = x.get("targets", {})
 
-        def cell(t):
-            x = tg.get(str(t))
-            return "–" if not x or x["error"] is None else f"{100 * x['error']:.1f}% / {100 * x['coverage']:.0f}%"
+            def cell(t):
+                y = tg.get(str(t))
+                return "–" if not y or y["error"] is None else f"{100 * y['error']:.1f}% / {100 * y['coverage']:.0f}%"
 
-        lines.append(f"| {d} | {r['n']} | {100 * r['accuracy']:.1f} | {r['temperature']:.2f} "
-                     f"| {100 * r['raw']['ece']:.1f} → {100 * r['calibrated']['ece']:.1f} "
-                     f"| {100 * r['calibrated']['acc_at_90_coverage']:.1f} "
-                     f"| {100 * r['raw']['errors_above_0.9']:.0f}% → {100 * r['calibrated']['errors_above_0.9']:.0f}% "
-                     f"| {cell(0.05)} | {cell(0.1)} |")
+            lines.append(f"| {d} ({r['n']}, exact {100 * r['accuracy']:.1f}) | {label} | {temp} | {100 * x['ece']:.1f} "
+                         f"| {100 * x['acc_at_90_coverage']:.1f} | {100 * x['errors_above_0.9']:.0f}% "
+                         f"| {cell(0.05)} | {cell(0.1)} |")
     return "\n".join(lines) + "\n"
 
 

@@ -18,6 +18,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--limit", type=int, default=None, help="only the first N rows")
     p.add_argument("--json", type=Path, default=None, metavar="OUT.json", help="also write the metrics as JSON")
     p.add_argument("--markdown", type=Path, default=None, metavar="OUT.md", help="also write a markdown table")
+    p.add_argument("--calibrate", action="store_true",
+                   help="fit the confidence temperature and the target-error table on this labelled file and "
+                        "save them in the model's manifest (use a dev set, not the data you report on)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -34,6 +37,12 @@ def run(args: argparse.Namespace) -> int:
     except (ValueError, OSError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    if args.calibrate:
+        from ..translation.calibration import calibrate_on_labelled
+
+        cal = calibrate_on_labelled(args.model, args.data)
+        print(f"calibration saved: temperature {cal['temperature']}, ECE {100 * cal['ece_before']:.1f}% -> "
+              f"{100 * cal['ece_after']:.1f}% on {cal['n']} rows", file=sys.stderr)
     if args.json:
         args.json.write_text(json.dumps(m, indent=2) + "\n")
     if args.markdown:

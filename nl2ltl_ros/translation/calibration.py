@@ -104,3 +104,29 @@ def calibrate(points, *, max_table_rows: int = 50) -> dict:
 
 def temperature_of(calibration: Optional[dict]) -> float:
     return float((calibration or {}).get("temperature", 1.0))
+
+
+def points_from_results(results, golds, single_beam: bool) -> list:
+    """(candidate scores, top right?, one beam?) per translated labelled row."""
+    return [([c.score for c in r.candidates] or [0.0], r.formula == g, single_beam) for r, g in zip(results, golds)]
+
+
+def calibrate_on_labelled(model_dir, data_file, translator=None) -> dict:
+    """Fit temperature and risk-coverage on a labelled file (a user's own dev set) and save them in
+    the model's manifest, replacing the validation-split fit.  Returns the new ``calibration`` entry."""
+    from pathlib import Path
+
+    from .config import TranslatorConfig
+    from .data import load_examples
+    from .manifest import Manifest
+    from .translator import Translator
+
+    tr = translator or Translator.load(model_dir, TranslatorConfig(calibrated=False))
+    examples = load_examples(Path(data_file), tr.domain)
+    results = tr.translate_batch([e.natural for e in examples])
+    cal = calibrate(points_from_results(results, [e.formula for e in examples], tr.config.beam_size == 1))
+    cal["fit_on"] = Path(data_file).name
+    manifest = Manifest.read(Path(model_dir))
+    manifest.calibration = cal
+    manifest.write(Path(model_dir))
+    return cal

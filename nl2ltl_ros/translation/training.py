@@ -127,16 +127,14 @@ def _budget(cfg: TrainConfig, n_train: int) -> Budget:
 
 def _calibrate(model, tokenizer, manifest: Manifest, out_dir: Path, val_rows) -> dict:
     """Temperature and risk-coverage table from the translator's default decoding on the validation split."""
-    from .calibration import calibrate
+    from .calibration import calibrate, points_from_results
     from .config import TranslatorConfig
     from .translator import Translator
 
     model.eval()
     tr = Translator(model, tokenizer, manifest, TranslatorConfig(num_threads=None, calibrated=False), str(out_dir))
     results = tr.translate_batch([ex.natural for ex in val_rows])
-    points = [([c.score for c in r.candidates] or [0.0], r.formula == ex.formula, tr.config.beam_size == 1)
-              for r, ex in zip(results, val_rows)]
-    return calibrate(points)
+    return calibrate(points_from_results(results, [ex.formula for ex in val_rows], tr.config.beam_size == 1))
 
 
 def train(config: TrainConfig, callbacks: Sequence = ()) -> TrainResult:
