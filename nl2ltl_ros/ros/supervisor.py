@@ -5,7 +5,8 @@
 and the others keep running; the latched topics and the nodes' replay memory
 make the restart transparent to clients (a restarted planner gets the last
 ``ltl`` sample; a resent command is not planned twice).  A child that exits
-with code 2 (invalid parameters: restarting cannot help), or dies more than
+on its own within ``min_uptime_s`` of its start (code 2: invalid parameters;
+code 1: e.g. no model: restarting cannot help), or dies more than
 ``max_restarts`` times within ``window_s`` seconds, stops the bringup.
 """
 
@@ -26,21 +27,27 @@ class Child:
     name: str
     argv: list
     proc: Optional[subprocess.Popen] = None
+    started: float = 0.0
     deaths: list = field(default_factory=list)  # monotonic times of unexpected exits
 
 
 class Supervisor:
     def __init__(self, commands: dict[str, Sequence[str]], env: Optional[dict] = None, *,
-                 max_restarts: int = 5, window_s: float = 60.0, out: TextIO = sys.stdout) -> None:
+                 max_restarts: int = 5, window_s: float = 60.0, min_uptime_s: float = 10.0,
+                 out: TextIO = sys.stdout) -> None:
         self.children = [Child(name, list(argv)) for name, argv in commands.items()]
         self.env, self.max_restarts, self.window_s, self.out = env, max_restarts, window_s, out
+        self.min_uptime_s = min_uptime_s
+
+    def _spawn(self, c: Child) -> None:
+        c.proc, c.started = subprocess.Popen(c.argv, env=self.env), time.monotonic()
 
     def _say(self, text: str) -> None:
         print(text, file=self.out, flush=True)
 
     def start(self) -> "Supervisor":
         for c in self.children:
-            c.proc = subprocess.Popen(c.argv, env=self.env)
+            self._spawn(c)
         self._say("started " + " and ".join(f"{c.name} (pid {c.proc.pid})" for c in self.children)
                   + "; Ctrl-C stops")
         return self
@@ -58,13 +65,17 @@ class Supervisor:
             if code == BAD_PARAMS:
                 self._say(f"error: {c.name} refused its parameters (exit code 2); not restarting it")
                 return BAD_PARAMS
+            if code > 0 and now - c.started < self.min_uptime_s:  # a start failure, not a crash
+                self._say(f"error: {c.name} could not start (exit code {code} after {now - c.started:.1f} s); "
+                          "not restarting it")
+                return code
             c.deaths = [t for t in c.deaths if now - t < self.window_s] + [now]
             if len(c.deaths) > self.max_restarts:
                 self._say(f"error: {c.name} died {len(c.deaths)} times in {self.window_s:g} s "
                           f"(last exit code {code}); giving up")
                 return 1
             old = c.proc.pid
-            c.proc = subprocess.Popen(c.argv, env=self.env)
+            self._spawn(c)
             self._say(f"{c.name} (pid {old}) exited with code {code}; restarted it as pid {c.proc.pid}")
         return None
 

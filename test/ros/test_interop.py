@@ -167,3 +167,14 @@ def test_bringup_passes_ros_args_and_stops_with_2_on_a_bad_parameter(mode, tiny_
     assert out.returncode == 2, out.stdout[-2000:] + out.stderr[-2000:]
     assert "horizon=500 is out of range [1, 400]" in out.stdout + out.stderr
     assert "Traceback" not in out.stdout + out.stderr
+
+
+@pytest.mark.timeout(120)
+def test_bringup_processes_stops_when_a_node_cannot_start(tmp_path):
+    t0 = time.monotonic()
+    out = subprocess.run(CLI + ["bringup", "--processes", "--model-dir", str(tmp_path / "no-model")],
+                         capture_output=True, text=True, timeout=100)
+    assert out.returncode == 1, out.stdout[-2000:] + out.stderr[-2000:]
+    assert "translator_node could not start (exit code 1" in out.stdout and "no-model" in out.stderr
+    assert out.stdout.count("started translator_node") == 1 and "restarted" not in out.stdout
+    assert time.monotonic() - t0 < 60
