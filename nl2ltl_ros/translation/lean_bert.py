@@ -80,26 +80,47 @@ def _feed_forward(x, L: _Layer):
     return _norm(x + F.linear(F.gelu(F.linear(x, *L.ff1)), *L.ff2), L.ln3)
 
 
-def _embed(emb, ids: torch.Tensor, start: int) -> torch.Tensor:
+def _emb(emb) -> tuple:
+    """(word, position, token-type row 0, LayerNorm) of a BertEmbeddings module."""
+    return (emb.word_embeddings.weight.detach(), emb.position_embeddings.weight.detach(),
+            emb.token_type_embeddings.weight[0].detach(), _ln(emb.LayerNorm))
+
+
+def _embed(emb: tuple, ids: torch.Tensor, start: int) -> torch.Tensor:
     """ids (B, n) at positions start.. → (B, n, H)."""
     pos = torch.arange(start, start + ids.shape[1])
-    x = emb.word_embeddings.weight[ids] + emb.position_embeddings.weight[pos] + emb.token_type_embeddings.weight[0]
-    return _norm(x, _ln(emb.LayerNorm))
+    return _norm(emb[0][ids] + emb[1][pos] + emb[2], emb[3])
+
+
+def _cast(obj, dtype):
+    """Every tensor in nested tuples/lists, in ``dtype`` (floats only; eps and indices stay)."""
+    if isinstance(obj, torch.Tensor):
+        return obj.to(dtype) if obj.is_floating_point() else obj
+    if isinstance(obj, (tuple, list)):
+        return type(obj)(_cast(x, dtype) for x in obj)
+    return obj
 
 
 class LeanBert2Bert:
     """Encoder once, then ``step(state, tokens (B,))`` → next-token log-probabilities (B, vocab)
     for B hypotheses of the same command (B = 1 for greedy search, the beam for beam search)."""
 
-    def __init__(self, model):
+    def __init__(self, model, dtype: torch.dtype = torch.float32):
         enc, dec = model.encoder, model.decoder
-        self._enc_emb, self._dec_emb = enc.embeddings, dec.bert.embeddings
+        self._enc_emb, self._dec_emb = _emb(enc.embeddings), _emb(dec.bert.embeddings)
         self._enc = [_Layer(l, enc.config.num_attention_heads, False) for l in enc.encoder.layer]
         self._dec = [_Layer(l, dec.config.num_attention_heads, True) for l in dec.bert.encoder.layer]
         head = dec.cls.predictions
         self._t = _lin(head.transform.dense)
         self._tln = _ln(head.transform.LayerNorm)
         self._out = (head.decoder.weight.detach(), head.decoder.bias.detach())
+        self.dtype = dtype
+        if dtype != torch.float32:  # bfloat16: AMX/AVX512-BF16 matmuls, ~3-5x faster on such CPUs
+            for name in ("_enc_emb", "_dec_emb", "_t", "_tln", "_out"):
+                setattr(self, name, _cast(getattr(self, name), dtype))
+            for L in self._enc + self._dec:
+                for k, v in vars(L).items():
+                    setattr(L, k, _cast(v, dtype))
 
     @staticmethod
     def supports(model) -> bool:

@@ -52,7 +52,9 @@ class Translator:
             from .lean_bert import LeanBert2Bert
 
             if LeanBert2Bert.supports(model):
-                self._lean = LeanBert2Bert(model)
+                import torch
+
+                self._lean = LeanBert2Bert(model, torch.bfloat16 if self.config.bf16 else torch.float32)
         self._lock = threading.Lock()
         cal = manifest.calibration or {}
         self.temperature = temperature_of(cal) if self.config.calibrated else 1.0
