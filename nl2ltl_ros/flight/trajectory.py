@@ -129,6 +129,16 @@ class SimDrone:
             self.followed += 1
             return traj
 
+    def knots_between(self, t_a: float, t_b: float) -> list[float]:
+        """Stamps of the followed knots in the open interval ``(t_a, t_b)``: the sim reports the
+        state at each of them too, so the flown trace holds every instant the planner verified."""
+        with self._lock:
+            traj = self._traj
+        if traj is None:
+            return []
+        ts = traj.times
+        return [float(t) for t in ts[(ts > t_a) & (ts < t_b)]]
+
     @property
     def trajectory(self) -> Optional[Trajectory]:
         with self._lock:

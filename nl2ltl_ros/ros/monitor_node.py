@@ -33,7 +33,7 @@ from . import messages as m
 from .odom import OdomError, odom_reader_qos, odometry_to_state
 from .params import declare_config
 from .qos import latched_qos, result_reader_qos
-from .sim_node import SimNode
+from .sim_node import SimNode, guarded
 from .spin import run_node
 
 PLANNED = ("optimal", "feasible")
@@ -73,6 +73,12 @@ class MonitorNode(Node):
         self.get_logger().info(f"monitoring plans in world {self.world.name} on 'odom'; verdicts on 'monitor'")
 
     def _on_status(self, msg: String) -> None:
+        guarded(self, self._status, msg)
+
+    def _on_odom(self, msg: Odometry) -> None:
+        guarded(self, self._odom, msg)
+
+    def _status(self, msg: String) -> None:
         try:
             st = json.loads(msg.data)
         except json.JSONDecodeError:
@@ -94,7 +100,7 @@ class MonitorNode(Node):
             mon.add(stamp, state)
         self._publish()
 
-    def _on_odom(self, msg: Odometry) -> None:
+    def _odom(self, msg: Odometry) -> None:
         try:
             state, stamp = odometry_to_state(msg, self.settings.frame_id)
         except OdomError as e:
@@ -120,8 +126,11 @@ class MonitorNode(Node):
         if self.live is not None:
             self.live.log_monitor(payload)
         if payload["final"]:
-            log = self.get_logger().info if payload["verdict"] == "satisfied" else self.get_logger().warning
-            log(f"{payload['id']}: {payload['verdict']}: {payload['reason']}")
+            text = f"{payload['id']}: {payload['verdict']}: {payload['reason']}"
+            if payload["verdict"] == "satisfied":  # one call site per severity (rclpy requires it)
+                self.get_logger().info(text)
+            else:
+                self.get_logger().warning(text)
             self._monitor = None  # judged; keep the verdict, stop watching
 
     def destroy_node(self) -> None:

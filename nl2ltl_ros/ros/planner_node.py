@@ -175,9 +175,9 @@ class PlannerNode(QueuedWorkerNode):
                                         latency_ms=(time.perf_counter() - job.t0) * 1e3)
         payload.update(start.to_payload())
         m.validate(payload, "plan_status")
+        if self.live is not None and result.ok:
+            self.live.log_plan(payload, result.states, stamp)
         self._answer(payload)
-        if self.live is not None:
-            self.live.log_plan(payload, result.states if result.ok else None, stamp)
         self.replay.finish(req.id, req.ltl, payload)
 
     def _start(self):
@@ -209,6 +209,8 @@ class PlannerNode(QueuedWorkerNode):
             data = m.dump(m.plan_error_payload(e.id, f"internal error: {e.reason}"), "plan_status")
         self.publish_text(self._status_pub, data)
         self.counts["answered"] += 1
+        if getattr(self, "live", None) is not None:
+            self.live.log_status(payload)
 
 
 def main(args=None) -> int:

@@ -4,7 +4,9 @@ Subscribes ``plan`` (nav_msgs/Path; only Paths published while it runs): the lat
 followed by its time stamps, with the plan's own double-integrator motion between knots
 (:class:`nl2ltl_ros.flight.SimDrone`), and the drone holds the last pose at the end.
 Publishes ``odom`` (nav_msgs/Odometry, frame ``map``, child ``base_link``, twist in the body
-frame) at ``rate`` Hz, stamped with the node's clock.  A Path it cannot follow (another frame,
+frame) at ``rate`` Hz, stamped with the node's clock, plus one at each knot's stamp as it
+passes (so the flown trace holds every instant the planner verified, e.g. a region's corner
+touched at one knot).  A Path it cannot follow (another frame,
 fewer than two poses, stamps not increasing) is logged and ignored; the drone keeps flying.
 Parameters: :class:`nl2ltl_ros.flight.SimConfig` (rate, world, start, frame ids, rerun).
 """
@@ -22,10 +24,19 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from ..flight import SimConfig, SimDrone, TrajectoryError
 from ..flight.frames import rpy_from_quaternion
+from . import messages as m
 from .convert import from_time
 from .odom import odom_qos, state_to_odometry
 from .params import declare_config
 from .spin import run_node
+
+
+def guarded(node: Node, callback, *args) -> None:
+    """Run a callback; an exception is logged, never raised into the executor (it would stop it)."""
+    try:
+        callback(*args)
+    except Exception as e:  # noqa: BLE001
+        node.get_logger().error(m.safe_log(f"unexpected error in {callback.__name__}: {e!r}", 2000))
 
 
 def path_knots(path: Path) -> tuple[np.ndarray, np.ndarray]:
@@ -61,6 +72,7 @@ class SimNode(Node):
         self.world = load_world(self.settings.world)
         self.drone = SimDrone(self.settings.start or self.world.start)
         self.rejected = 0
+        self._last_t = self.now()
         self.live = None
         if self.settings.rerun != "off":
             from ..viz import open_live
@@ -77,6 +89,9 @@ class SimNode(Node):
         return self.get_clock().now().nanoseconds * 1e-9
 
     def _on_path(self, path: Path) -> None:
+        guarded(self, self._follow, path)
+
+    def _follow(self, path: Path) -> None:
         try:
             if path.header.frame_id and path.header.frame_id != self.settings.frame_id:
                 raise TrajectoryError(f"frame {path.header.frame_id!r}, expected {self.settings.frame_id!r}")
@@ -92,7 +107,16 @@ class SimNode(Node):
         self.get_logger().info(f"following a Path of {len(times)} knots, {traj.end_time - traj.start_time:.1f} s{note}")
 
     def _tick(self) -> None:
+        guarded(self, self._publish_state)
+
+    def _publish_state(self) -> None:
         t = self.now()
+        for tk in self.drone.knots_between(self._last_t, t):  # the plan's knots, exactly on their stamps
+            self._send(tk)
+        self._send(t)
+        self._last_t = t
+
+    def _send(self, t: float) -> None:
         state = self.drone.state(t)
         self._pub.publish(state_to_odometry(state, t, self.settings.frame_id, self.settings.child_frame_id))
         if self.live is not None:

@@ -127,8 +127,16 @@ class LiveStream:
     def log_world(self, world: Any) -> None:
         log_world(self.rec, world)
 
-    def log_plan(self, status: dict, states, stamp: Optional[float]) -> None:
-        """One plan_status answer (and its knots, when it has a plan) at the Path's stamp."""
+    def log_plan(self, status: dict, states, stamp: float) -> None:
+        """A plan's knots as a line strip, at its Path's stamp."""
+        self._at(stamp)
+        pts = np.asarray(states, float).reshape(-1, 12)[:, :3]
+        self.rec.log("world/plan", rr.LineStrips3D([pts], radii=0.05, colors=[(255, 80, 200)],
+                                                   labels=[status.get("ltl") or "-"]))
+
+    def log_status(self, status: dict) -> None:
+        """One plan_status answer (any status): the command, formula and status panels, a log line."""
+        stamp = status.get("path_stamp")
         self._at(stamp if stamp is not None else _now())
         ident, st, ltl = status.get("id", "?"), status.get("status", "?"), status.get("ltl") or "-"
         self.rec.log("command", rr.TextDocument(
@@ -140,11 +148,8 @@ class LiveStream:
             f"### {st.upper()}\n\n{status.get('reason', '')}\n\n- solve time: {status.get('solve_time', 0):.2f} s"
             f"\n- horizon: {status.get('horizon', 0)} x {status.get('dt', 0)} s{where}",
             media_type=rr.MediaType.MARKDOWN))
-        self.rec.log("log", rr.TextLog(f"{ident}: plan {st}: {ltl}", level="INFO" if st in ("optimal", "feasible")
-                                       else "WARN"))
-        pts = np.asarray(states, float).reshape(-1, 12)[:, :3] if states is not None else np.zeros((0, 3))
-        if len(pts):
-            self.rec.log("world/plan", rr.LineStrips3D([pts], radii=0.05, colors=[(255, 80, 200)], labels=[ltl]))
+        level = "INFO" if st in ("optimal", "feasible") else "WARN"
+        self.rec.log("log", rr.TextLog(f"{ident}: plan {st}: {ltl}", level=level))
 
     def log_pose(self, stamp: float, state) -> None:
         x = np.asarray(state, float).reshape(-1)

@@ -88,3 +88,12 @@ def test_attitude_conversions_round_trip():
     assert np.allclose(body_rates([0, 0, 0.7], [0, 0, 0.4]), [0, 0, 0.4])
     with pytest.raises(ValueError):
         rpy_from_quaternion(0, 0, 0, 0)
+
+
+def test_knots_between_are_the_followed_knots_in_an_open_interval():
+    drone = SimDrone([6.0, 4.0, 1.0])
+    assert drone.knots_between(0.0, 100.0) == []
+    _x0, _u, states, dt = _plan(T=4)
+    drone.follow(10.0 + np.arange(5) * dt, states[:, :6])
+    assert drone.knots_between(10.0, 11.2) == [10.5, 11.0]
+    assert drone.knots_between(9.0, 10.0) == []

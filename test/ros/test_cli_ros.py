@@ -48,12 +48,13 @@ def test_demo_with_a_given_model_writes_table_and_recording(tiny_model, tmp_path
     assert out.returncode in (0, 1), out.stderr[-2000:]  # 1: the tiny model's answers fall below the threshold
     lines = out.stdout.splitlines()
     head = next(i for i, ln in enumerate(lines) if ln.startswith("command"))
-    assert all(w in lines[head] for w in ("LTL", "conf.", "plan", "solve s"))
+    assert all(w in lines[head] for w in ("LTL", "conf.", "plan", "from", "solve s", "monitor"))
     assert lines[head + 2].startswith("go to the blue room") and lines[head + 3].startswith("swing by")
     from rerun.chunk import RrdReader
 
-    summary = str(RrdReader(rrd).store().summary())
-    assert "/world/regions/red_room" in summary and "rows=2" in summary.split("/log ")[1].splitlines()[0]
+    summary = str(RrdReader(rrd).store().summary())  # streamed live by the nodes; a chunk per line
+    logged = sum(int(ln.split("rows=")[1].split()[0]) for ln in summary.splitlines() if ln.startswith("/log "))
+    assert "/world/regions/red_room" in summary and logged >= 2  # a plan_status per command, and verdicts
 
 
 def test_cached_model_is_not_retrained(tmp_path, monkeypatch):

@@ -77,3 +77,28 @@ def test_sim_ignores_a_path_it_cannot_follow(flight):
     n = watcher.odom_count
     assert watcher.wait_odom(5.0, count=n + 3)  # still flying (holding), still publishing
     assert np.allclose(watcher.odom_state[:3], before[:3])
+
+
+def test_demo_mission_three_legs_each_from_the_drone_and_satisfied(tmp_path):
+    """The demo's mission with the table translator: three legs, each planned from odom, each
+    satisfied, streamed live to an .rrd (plans, the drone on ros_time, verdicts)."""
+    from fakes import FakeTranslator
+    from rerun.chunk import RrdReader
+
+    from nl2ltl_ros.demo.run import run_demo
+
+    rrd = tmp_path / "mission.rrd"
+    legs = ("swing by landmark 1 before ending up in the red room", "visit the blue room", "go to the red room")
+    code, rows = run_demo(model_dir=None, translator=FakeTranslator(), commands=legs, rrd=rrd, max_minutes=None,
+                          horizon=16, time_limit=20.0, log=lambda *_: None)
+    assert code == 0, [(r["command"], r["plan"], r["verdict"]) for r in rows]
+    assert [r["verdict"] for r in rows] == ["satisfied"] * 3
+    assert [r["start_source"] for r in rows] == ["odom"] * 3
+    assert np.linalg.norm(np.subtract(rows[1]["start"][:3], rows[0]["start"][:3])) > 1.0  # leg 2 began elsewhere
+    summary: dict = {}  # entity -> its chunks' summary lines
+    for ln in str(RrdReader(rrd).store().summary()).splitlines():
+        if ln.startswith("/"):
+            summary[ln.split()[0]] = summary.get(ln.split()[0], "") + ln
+    assert "'ros_time'" in summary["/world/drone"] and "Transform3D" in summary["/world/drone"]
+    assert "LineStrips3D" in summary["/world/plan"] and "TextDocument" in summary["/monitor"]
+    assert "/world/regions/red_room" in summary
