@@ -122,7 +122,10 @@ def _targets(formula: Formula) -> tuple[list[list[Formula]], list[Formula]]:
     targets a lasso's loop must visit again and again (``G F`` operands, response cycles)."""
     chains, cycle = [], []
     for c in conjuncts(formula):
-        if isinstance(c, Unary) and c.op is Op.FINALLY:
+        if isinstance(c, Unary) and c.op is Op.FINALLY and isinstance(c.operand, Unary) \
+                and c.operand.op is Op.GLOBALLY and is_propositional(c.operand.operand):
+            chains.append([c.operand.operand])  # F G χ: reach χ (and stay)
+        elif isinstance(c, Unary) and c.op is Op.FINALLY:
             chains.append(_sequence(c.operand))
         elif isinstance(c, Binary) and c.op is Op.UNTIL and is_propositional(c.right):
             chains.append([c.right])

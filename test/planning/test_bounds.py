@@ -68,6 +68,7 @@ def test_sweep_cost_is_the_minimum_over_visiting_orders(p0, ivs):
     ("F b & G F a & G F c", False),
     ("F ( a & F b )", False),           # free-loop form of the ordered bound
     ("G ( a -> F b ) & F a", True),     # a response extends the chain a, b
+    ("F G b & G ! c", True),            # reach and stay
     ("G ( a -> F b ) & G ( b -> F a ) & F a", False),  # mutual response: a and b recur (cycle)
 ])
 def test_any_order_and_loop_bounds_below_the_true_optimum(text, hover):
