@@ -87,6 +87,8 @@ def _type_name(v: Any) -> str:
 
 
 def _override(node, name: str) -> Any:
+    """The value a params file or ``-p`` gave ``name`` (rclpy's refusal does not carry it; it
+    keeps overrides in a private dict, read defensively)."""
     p = getattr(node, "_parameter_overrides", {}).get(name)
     return None if p is None else p.value
 
