@@ -53,7 +53,7 @@ class InstantPlanner:
                                  states=states, inputs=np.zeros((T, 6)), loop_index=T - 1, objective=1.0,
                                  solve_time=0.0, verified=True, horizon=T, dt=0.5)
 
-    def plan(self, formula):
+    def plan(self, formula, start=None):  # the planner node passes the start state (odom or config)
         return self.result
 
 
