@@ -30,7 +30,7 @@ REPO = Path(__file__).resolve().parents[1]
 DATASETS = Path(os.environ.get("NL2LTL_DATASETS", REPO.parent / "shared" / "datasets"))
 OFFICE = REPO / "benchmarks" / "data" / "office_test.jsonl"
 OUT = REPO / "benchmarks" / "results" / "lifted"
-MAX_STEPS = 900  # the CLI's default for --lifted (nl2ltl_ros/cli/lifted_train.py)
+MAX_STEPS = 450  # the CLI's default for --lifted (nl2ltl_ros/cli/lifted_train.py)
 # Table I of README.md (bold row: per-domain models on our corpus) and the paper's BART-large syn-aug figures
 PER_DOMAIN = {"drone": 86.6, "cleanup": 87.6, "pick": 84.0}
 PER_DOMAIN_SEMANTIC = {"drone": 86.6, "cleanup": 91.5, "pick": 84.0}
@@ -61,6 +61,7 @@ def main() -> None:
     ap.add_argument("--reuse", action="store_true", help="reuse a model already trained under --work")
     ap.add_argument("--max-steps", type=int, default=MAX_STEPS)
     ap.add_argument("--max-minutes", type=float, default=9.5)
+    ap.add_argument("--train-only", action="store_true", help="train the models, score nothing")
     args = ap.parse_args()
     OUT.mkdir(parents=True, exist_ok=True)
     path = OUT / "heldout.json"
@@ -72,6 +73,8 @@ def main() -> None:
         if not (args.reuse and (model / "nl2ltl_manifest.json").is_file()):
             train_lifted(sources, model, num_threads=1, max_steps=args.max_steps, max_minutes=args.max_minutes,
                          progress=True)
+        if args.train_only:
+            continue
         manifest = json.loads((model / "nl2ltl_manifest.json").read_text())
         load = os.getloadavg()
         row = {"sources": sources, "train_seconds": manifest["training"]["seconds"],
@@ -84,7 +87,8 @@ def main() -> None:
         print(f"held out {held}: exact {100 * row['heldout']['exact']:.1f} semantic "
               f"{100 * row['heldout']['semantic']:.1f}; office exact {100 * row['office']['exact']:.1f} "
               f"(load {load[0]:.2f})", flush=True)
-    (OUT / "heldout.md").write_text(markdown(results))
+    if not args.train_only:
+        (OUT / "heldout.md").write_text(markdown(results))
 
 
 def markdown(results: dict) -> str:

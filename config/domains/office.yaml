@@ -28,10 +28,20 @@ atomic_propositions:
      descriptions: [the restroom, the toilets, the bathroom]}
   - {name: elevator, phrase: the elevator, tags: [room],
      descriptions: [the elevator, the lift]}
+# The task shapes this building supports (names as in the lifted pattern library,
+# nl2ltl_ros/lifted/patterns.py); the lifted translator answers only with these.
 structures:
   - {name: visit, template: "F a"}
   - {name: sequenced_visit, template: "F(a & F b)"}
+  - {name: sequenced_visit_3, template: "F(a & F(b & F c))"}
+  - {name: unordered_visits, template: "F a & F b"}
+  - {name: unordered_visits_3, template: "F a & F b & F c"}
+  - {name: visit_either, template: "F(a | b)"}
+  - {name: either_then_visit, template: "F((a | b) & F c)"}
   - {name: visit_and_avoid, template: "F a & G !b"}
   - {name: avoid_until, template: "!a U b"}
+  - {name: until, template: "a U b"}
   - {name: patrol, template: "G F a & G F b"}
   - {name: response, template: "G(a -> F b)"}
+  - {name: avoid, template: "G !a"}
+  - {name: stay, template: "F G a"}

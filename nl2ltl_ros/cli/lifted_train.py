@@ -7,7 +7,7 @@ import json
 import sys
 
 #: default step ceiling of a lifted training: about 9 minutes at one torch thread on a busy 2-core CPU
-LIFTED_MAX_STEPS = 900
+LIFTED_MAX_STEPS = 450
 
 
 def run_lifted(args: argparse.Namespace) -> int:

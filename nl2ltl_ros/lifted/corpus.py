@@ -33,9 +33,20 @@ class LiftedCorpusReport:
     dropped: dict = field(default_factory=dict)
 
 
+#: human templates for the generic pseudo-domain (slots: nl2ltl_ros/synthesis/realise.py); a pattern
+#: without any is back-translated by rule.  Sequences are said in either order, "through" and "via"
+#: included (added after an error analysis on cleanup golden-dev: "go through a into b").
+GENERIC_TEMPLATES = {
+    "sequenced_visit": ["{go:a} {then} {go:b}", "{through:a} to get to {b}", "go through {a} into {b}",
+                        "{go:b} via {a}", "{go:b} through {a}", "{go:b} after {going:a}",
+                        "before {going:b} , {go:a}", "{go:b} , but first {go:a}"],
+}
+
+
 def generic_domain() -> Domain:
     """The generic pseudo-domain with every library pattern as a structure."""
-    structures = [{"name": n, "template": t} for n, t in PATTERNS]
+    structures = [{"name": n, "template": t, **({"english": GENERIC_TEMPLATES[n]} if n in GENERIC_TEMPLATES else {})}
+                  for n, t in PATTERNS]
     return domain_from_dict(generic_domain_dict(structures))
 
 

@@ -138,8 +138,11 @@ def _merge(toks, runs, lex) -> list[tuple[int, int]]:
         if len(gap) <= MAX_GAP + 1 and not any(t in BREAKERS for t in gap):
             sa, _ = _resolve(lex.score(_words(toks, a, lex)))
             sb, _ = _resolve(lex.score(_words(toks, b, lex)))
-            sj, cj = _resolve(lex.score(_words(toks, joined, lex)))
-            if sj == "grounded" and (sa != "grounded" or sb != "grounded"):
+            words = _words(toks, joined, lex)
+            sj, cj = _resolve(lex.score(words))
+            # only when the joined words are all one RE's ("chair" + "red room" is not a red room)
+            exact = sj == "grounded" and any(words <= r for r in lex.expressions[cj[0]])
+            if exact and (sa != "grounded" or sb != "grounded"):
                 out[i : i + 2] = [joined]
                 continue
         i += 1

@@ -26,10 +26,12 @@ from typing import Optional, Sequence, Union
 from ..domain import Domain, load_domain
 from ..lifted.corpus import synthesize_lifted
 from ..lifted.grounding import GroundingError, LiftedCommand, ground, lift, lift_with_readings
+from ..lifted.domain_patterns import allowed_lifted
 from ..lifted.patterns import LIFTED_DOMAIN, MAX_REFERENCES, PLACEHOLDERS, lifted_domain
 from ..ltl.spot_bridge import to_spot_string
 from .config import TrainConfig, TranslatorConfig
-from .constraints import make_constraint
+from .config import DecodingMode
+from .constraints import TokenConstraint, formula_trie, make_constraint
 from .manifest import Manifest
 from .results import Candidate, ModelLoadError, TranslationResult, TranslationStatus
 
@@ -67,20 +69,30 @@ def train_lifted(domains: Sequence[str], out_dir: Union[str, Path], *, seed: int
 class LiftedTranslator:
     """Same interface as :class:`~.translator.Translator` (translate, translate_batch, domain, name, config)."""
 
-    def __init__(self, inner, domain: Domain, embedder=None):
+    def __init__(self, inner, domain: Domain, embedder=None, domain_structures: bool = True):
+        """``domain_structures``: answer only with the target domain's own structures, lifted
+        (see :mod:`nl2ltl_ros.lifted.domain_patterns`); False allows the whole pattern library."""
         self.inner, self.domain = inner, domain
         self.config: TranslatorConfig = inner.config
         self.manifest = inner.manifest
         self.name = inner.name
         self.syntax = "raw"  # answers are printed in the target domain's own syntax
         self.embedder = embedder
-        self._constraints = {k: make_constraint(self.config.decoding, lifted_domain(k), inner.syntax, inner.codec)
-                             for k in range(1, MAX_REFERENCES + 1)}
+        self._constraints, self._implicit = {}, {}
+        for k in range(1, MAX_REFERENCES + 1):
+            allowed = allowed_lifted(domain, k) if domain_structures else None
+            if allowed is not None and DecodingMode(self.config.decoding) is DecodingMode.TRIE:
+                lifted_dom = lifted_domain()
+                self._constraints[k] = TokenConstraint(
+                    formula_trie(lifted_dom.print(f, inner.syntax) for f in allowed.formulas), inner.codec)
+                self._implicit[k] = allowed.implicit
+            else:
+                self._constraints[k] = make_constraint(self.config.decoding, lifted_domain(k), inner.syntax, inner.codec)
         self._lock = threading.Lock()
 
     @classmethod
     def load(cls, model_dir: Union[str, Path], config: Optional[TranslatorConfig], domain: Union[str, Path, None],
-             embedder="auto") -> "LiftedTranslator":
+             embedder="auto", domain_structures: bool = True) -> "LiftedTranslator":
         from .translator import Translator
 
         if not domain:
@@ -94,7 +106,7 @@ class LiftedTranslator:
             from .grounding_embed import MiniLMEmbedder
 
             embedder = MiniLMEmbedder()
-        return cls(inner, target, embedder)
+        return cls(inner, target, embedder, domain_structures)
 
     @property
     def decoding_path(self) -> str:
@@ -158,6 +170,7 @@ class LiftedTranslator:
             combos = itertools.product(*readings) if rank == 0 else [tuple(x[0] for x in readings)]
             for combo in itertools.islice(combos, self.config.top_k):
                 mapping = dict(zip(PLACEHOLDERS, combo))
+                mapping.update(self._implicit.get(len(readings), {}).get(c.formula, {}))  # fixed APs left unsaid
                 try:
                     g = ground(c.formula, mapping, self.domain)
                 except GroundingError:
@@ -169,6 +182,10 @@ class LiftedTranslator:
         if not cands:
             return TranslationResult(TranslationStatus.ERROR, natural, self.name, confidence=r.confidence,
                                      latency_ms=r.latency_ms, error="the lifted formula could not be grounded")
+        # the domain's own formula set first (its fills: which APs go where), each group in beam order
+        in_set = [c for c in cands if c.formula in self.domain.formula_set]
+        if in_set and not ambiguous:
+            cands = in_set + [c for c in cands if c.formula not in self.domain.formula_set]
         f = cands[0].formula
         status = TranslationStatus.CLARIFY if ambiguous else r.status
         question = cmd.question() if ambiguous else ""

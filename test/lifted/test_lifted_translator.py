@@ -87,3 +87,27 @@ def test_cli_train_lifted_refuses_bad_arguments(tmp_path, capsys):
     assert main(["train", "--lifted", "--domains", "atlantis", "--out", str(tmp_path / "m")]) == 2
     assert "atlantis" in capsys.readouterr().err
     assert main(["train", "--out", str(tmp_path / "m")]) == 2  # per-domain training still needs --domain/--train
+
+
+def test_translator_node_loads_a_lifted_model_for_a_yaml_domain(lifted_model, lab_yaml):
+    rclpy = pytest.importorskip("rclpy")
+    from rclpy.parameter import Parameter
+
+    from nl2ltl_ros.ros import messages as m
+    from nl2ltl_ros.ros.translator_node import TranslatorNode
+
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    try:
+        node = TranslatorNode(context=ctx, parameter_overrides=[Parameter("model_dir", value=str(lifted_model)),
+                                                                Parameter("domain", value=str(lab_yaml))])
+        try:
+            assert isinstance(node.translator, LiftedTranslator) and node.translator.domain.name == "lab"
+            payload = m.translation_payload("c1", "go to the bench", node.translator.translate("go to the bench"))
+            assert payload["status"] == "clarify"
+            shown = " ".join(c["ltl"] for c in payload["candidates"][:2])  # the two readings of the best formula
+            assert "bench_1" in shown and "bench_2" in shown
+        finally:
+            node.destroy_node()
+    finally:
+        rclpy.shutdown(context=ctx)

@@ -1,0 +1,52 @@
+"""Which lifted formulas a target domain allows: its own structures, lifted.
+
+A domain file lists its LTL structures, and a per-domain model can only answer
+with them (trie decoding).  The lifted translator keeps that promise without
+training on the domain: a command naming k things is decoded among the
+domain's structures with k atoms, their atoms renamed onto the first k
+placeholders in every order.  The datasets disagree on conventions (drone's
+"go to a without b" is ``F(a & !b)``, cleanup's is ``F a & G !b``), and only the
+domain file can say which one it means.
+
+A structure may also name fixed APs (pick's ``G((scan U !a) & F a)``): when the
+command names only the slots, the fixed APs take the next placeholders, which
+are grounded to them implicitly.  A domain without a structure for k atoms
+gets the whole library for k (so a command beyond the file's structures still
+gets an answer).
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+
+from ..domain import Domain
+from ..ltl.ast import Atom, Formula, atoms, substitute
+from .patterns import MAX_REFERENCES, PLACEHOLDERS, lifted_domain
+
+
+@dataclass(frozen=True)
+class AllowedLifted:
+    formulas: tuple[Formula, ...]                                 # lifted formulas, over placeholders
+    implicit: dict = field(default_factory=dict)                  # formula → {placeholder: fixed AP}
+    from_domain: bool = True                                      # False: the library fallback
+
+
+def allowed_lifted(domain: Domain, k: int) -> AllowedLifted:
+    """The lifted formulas ``domain`` allows for a command naming ``k`` things."""
+    out: dict[Formula, dict[str, str]] = {}
+    for s in domain.structures:
+        slots = list(s.placeholders)
+        fixed = sorted(atoms(s.template) - set(slots))
+        if len(slots) + len(fixed) == k:  # every atom named in the command (fixed ones too)
+            for perm in itertools.permutations(PLACEHOLDERS[:k]):
+                out.setdefault(substitute(s.template, {n: Atom(p) for n, p in zip(slots + fixed, perm)}), {})
+        if fixed and len(slots) == k and k + len(fixed) <= MAX_REFERENCES:  # fixed APs left implicit
+            extra = PLACEHOLDERS[k : k + len(fixed)]
+            for perm in itertools.permutations(PLACEHOLDERS[:k]):
+                ren = {n: Atom(p) for n, p in zip(slots, perm)}
+                ren.update({n: Atom(p) for n, p in zip(fixed, extra)})
+                out.setdefault(substitute(s.template, ren), dict(zip(extra, fixed)))
+    if not out:
+        return AllowedLifted(lifted_domain(k).formulas, {}, from_domain=False)
+    return AllowedLifted(tuple(out), out)

@@ -1,0 +1,34 @@
+"""The target domain's own structures decide between the library's readings."""
+
+from __future__ import annotations
+
+from nl2ltl_ros.domain import load_domain
+from nl2ltl_ros.lifted.domain_patterns import allowed_lifted
+from nl2ltl_ros.lifted.patterns import lifted_domain
+from nl2ltl_ros.ltl.infix import parse_infix
+
+
+def _printed(domain: str, k: int) -> set[str]:
+    lib = lifted_domain()
+    return {lib.print(f) for f in allowed_lifted(load_domain(domain), k).formulas}
+
+
+def test_each_dataset_keeps_its_own_convention_for_go_without():
+    drone, cleanup = _printed("drone", 2), _printed("cleanup", 2)
+    assert "F ( alpha & ! ( bravo ) )" in drone and "F ( alpha ) & G ( ! ( bravo ) )" not in drone
+    assert "F ( alpha ) & G ( ! ( bravo ) )" in cleanup and "F ( alpha & ! ( bravo ) )" not in cleanup
+    # mention order is free: both orders of a sequence are allowed
+    assert {"F ( alpha & F ( bravo ) )", "F ( bravo & F ( alpha ) )"} <= drone
+
+
+def test_a_fixed_ap_left_unsaid_gets_the_next_placeholder():
+    allowed = allowed_lifted(load_domain("pick"), 1)
+    (f,) = allowed.formulas
+    assert f == parse_infix("G((bravo U !alpha) & F alpha)")
+    assert allowed.implicit[f] == {"bravo": "scan"}
+
+
+def test_no_structure_for_k_falls_back_to_the_library():
+    allowed = allowed_lifted(load_domain("drone"), 3)
+    assert not allowed.from_domain
+    assert set(allowed.formulas) == set(lifted_domain(3).formulas)
