@@ -12,7 +12,7 @@ from .start import StartChoice, StartSource, choose_start
 from .trajectory import SimDrone, Trajectory, TrajectoryError
 
 __all__ = [
-    "MonitorConfig", "MonitorState", "SimConfig", "SimDrone", "StartChoice", "StartSource", "TraceMonitor", "Trajectory",
-    "TrajectoryError", "Verdict", "body_rates", "choose_start", "euler_rates", "parse_formula",
+    "MonitorConfig", "MonitorState", "SimConfig", "SimDrone", "StartChoice", "StartSource", "TraceMonitor",
+    "Trajectory", "TrajectoryError", "Verdict", "body_rates", "choose_start", "euler_rates", "parse_formula",
     "quaternion_from_rpy", "rerun_problem", "rpy_from_quaternion",
 ]

@@ -42,7 +42,8 @@ class Trajectory:
         t = np.asarray(times, float).reshape(-1)
         q = np.asarray(configs, float).reshape(-1, NQ)
         if len(t) != len(q) or len(t) < 2:
-            raise TrajectoryError(f"a trajectory needs at least 2 knots with stamps, got {len(q)} knots, {len(t)} stamps")
+            raise TrajectoryError(f"a trajectory needs at least 2 knots with stamps, got {len(q)} knots, "
+                                  f"{len(t)} stamps")
         if not (np.all(np.isfinite(t)) and np.all(np.isfinite(q))):
             raise TrajectoryError("knots or stamps are not finite")
         steps = np.diff(t)

@@ -30,10 +30,11 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
+from ..flight.config import rerun_problem
 from .rerun_viz import APP_ID, _quat_xyzw, log_world
 
-KINDS = ("off", "spawn", "connect", "save")
 TIMELINE = "ros_time"
+FLUSH_TIMEOUT_S = 3.0  # on close: how long to wait for a viewer to take what is buffered
 
 
 @dataclass(frozen=True)
@@ -44,8 +45,6 @@ class LiveTarget:
 
 def parse_setting(text: str) -> LiveTarget:
     """``off``, ``spawn``, ``connect[:URL]`` or ``save:FILE``; ValueError for anything else."""
-    from ..flight.config import rerun_problem
-
     if rerun_problem(text or "off"):
         raise ValueError(rerun_problem(text))
     kind, _, arg = (text or "off").strip().partition(":")
@@ -154,7 +153,8 @@ class LiveStream:
     def log_pose(self, stamp: float, state) -> None:
         x = np.asarray(state, float).reshape(-1)
         self._at(stamp)
-        self.rec.log("world/drone", rr.Transform3D(translation=x[:3], quaternion=rr.Quaternion(xyzw=_quat_xyzw(*x[3:6]))))
+        self.rec.log("world/drone", rr.Transform3D(translation=x[:3],
+                                                   quaternion=rr.Quaternion(xyzw=_quat_xyzw(*x[3:6]))))
 
     def log_monitor(self, payload: dict) -> None:
         self._at(payload["time"])
@@ -174,12 +174,15 @@ class LiveStream:
             if entry is None:
                 return
             entry[1] -= 1
-            if entry[1] > 0:
-                self.rec.flush()
-                return
-            del _shared[self.setting]
-        self.rec.flush()
-        self.rec.disconnect()
+            last = entry[1] == 0
+            if last:
+                del _shared[self.setting]
+        try:  # a viewer that went away (or never came) must not fail a node's shutdown
+            self.rec.flush(timeout_sec=FLUSH_TIMEOUT_S)
+            if last:
+                self.rec.disconnect()
+        except Exception:  # noqa: BLE001 - rerun's RuntimeError "gRPC has been unable to connect"
+            pass
 
 
 def _now() -> float:

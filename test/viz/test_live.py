@@ -67,3 +67,4 @@ def test_nodes_of_one_process_share_one_file(tmp_path, monkeypatch):
     assert "'ros_time'" in ents["/world/drone"] and "Transform3D:translation" in ents["/world/drone"]
     assert "LineStrips3D" in ents["/world/plan"] and "TextDocument" in ents["/monitor"]
     assert "TextLog" in ents["/log"] and "TextDocument" in ents["/status"]
+
