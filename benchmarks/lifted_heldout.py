@@ -30,7 +30,7 @@ REPO = Path(__file__).resolve().parents[1]
 DATASETS = Path(os.environ.get("NL2LTL_DATASETS", REPO.parent / "shared" / "datasets"))
 OFFICE = REPO / "benchmarks" / "data" / "office_test.jsonl"
 OUT = REPO / "benchmarks" / "results" / "lifted"
-MAX_STEPS = 450  # the CLI's default for --lifted (nl2ltl_ros/cli/lifted_train.py)
+from nl2ltl_ros.cli.lifted_train import LIFTED_MAX_MINUTES, LIFTED_MAX_STEPS  # noqa: E402  train --lifted's defaults
 # Table I of README.md (bold row: per-domain models on our corpus) and the paper's BART-large syn-aug figures
 PER_DOMAIN = {"drone": 86.6, "cleanup": 87.6, "pick": 84.0}
 PER_DOMAIN_SEMANTIC = {"drone": 86.6, "cleanup": 91.5, "pick": 84.0}
@@ -59,8 +59,8 @@ def main() -> None:
     ap.add_argument("--heldout", nargs="+", default=list(DOMAINS), choices=DOMAINS)
     ap.add_argument("--work", type=Path, default=Path("/tmp/nl2ltl_lifted_heldout"))
     ap.add_argument("--reuse", action="store_true", help="reuse a model already trained under --work")
-    ap.add_argument("--max-steps", type=int, default=MAX_STEPS)
-    ap.add_argument("--max-minutes", type=float, default=9.5)
+    ap.add_argument("--max-steps", type=int, default=LIFTED_MAX_STEPS)
+    ap.add_argument("--max-minutes", type=float, default=LIFTED_MAX_MINUTES)
     ap.add_argument("--train-only", action="store_true", help="train the models, score nothing")
     args = ap.parse_args()
     OUT.mkdir(parents=True, exist_ok=True)

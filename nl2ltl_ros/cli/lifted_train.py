@@ -6,8 +6,10 @@ import argparse
 import json
 import sys
 
-#: default step ceiling of a lifted training: about 9 minutes at one torch thread on a busy 2-core CPU
+#: default step ceiling and wall-clock cap of a lifted training (the held-out benchmark's settings):
+#: 450 steps take 7-11 minutes at one torch thread on a busy 2-core CPU
 LIFTED_MAX_STEPS = 450
+LIFTED_MAX_MINUTES = 9.5
 
 
 def run_lifted(args: argparse.Namespace) -> int:
@@ -21,7 +23,7 @@ def run_lifted(args: argparse.Namespace) -> int:
     if args.domain or args.train:
         print("error: --lifted synthesizes its own corpus: give --domains, not --domain/--train", file=sys.stderr)
         return 2
-    options = dict(base_model=args.base_model, max_minutes=args.max_minutes, batch_size=args.batch_size,
+    options = dict(base_model=args.base_model, max_minutes=args.max_minutes or LIFTED_MAX_MINUTES, batch_size=args.batch_size,
                    decoder_layers=args.decoder_layers, num_threads=args.threads, patience=args.patience,
                    validation_fraction=args.validation_fraction, progress=not args.quiet)
     if args.epochs is not None:

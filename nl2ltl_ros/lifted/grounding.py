@@ -13,7 +13,7 @@ is not one of the domain's APs, so a grounded formula never names an unknown AP.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Mapping, Optional
 
 from ..domain import Domain
@@ -206,7 +206,9 @@ def lift_with_readings(text: str, domain: Domain, options: Mapping[str, list[str
             readings.append(reading)
         out.append(by_key[key])
     out.extend(toks[i:])
-    problems = tuple(m for m in mentions if m.status != "grounded")
+    # a problem's candidates are the readings it was given (e.g. ranked by sentence similarity)
+    problems = tuple(replace(m, candidates=tuple(options.get(m.text) or m.candidates))
+                     for m in mentions if m.status != "grounded")
     return LiftedCommand(" ".join(out), mapping, tuple(mentions), problems), readings
 
 
