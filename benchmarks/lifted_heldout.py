@@ -18,39 +18,42 @@ import argparse
 import json
 import os
 import time
+from collections import Counter
 from pathlib import Path
 
 from nl2ltl_ros.translation import TranslatorConfig
 from nl2ltl_ros.translation.evaluation import evaluate_model
-from nl2ltl_ros.translation.lifted_model import train_lifted
-from nl2ltl_ros.translation.translator import Translator
+from nl2ltl_ros.cli.lifted_train import LIFTED_MAX_MINUTES, LIFTED_MAX_STEPS  # train --lifted's defaults
+from nl2ltl_ros.translation.lifted_model import LiftedTranslator, train_lifted
 
 DOMAINS = ("drone", "cleanup", "pick")
 REPO = Path(__file__).resolve().parents[1]
 DATASETS = Path(os.environ.get("NL2LTL_DATASETS", REPO.parent / "shared" / "datasets"))
 OFFICE = REPO / "benchmarks" / "data" / "office_test.jsonl"
 OUT = REPO / "benchmarks" / "results" / "lifted"
-from nl2ltl_ros.cli.lifted_train import LIFTED_MAX_MINUTES, LIFTED_MAX_STEPS  # noqa: E402  train --lifted's defaults
 # Table I of README.md (bold row: per-domain models on our corpus) and the paper's BART-large syn-aug figures
 PER_DOMAIN = {"drone": 86.6, "cleanup": 87.6, "pick": 84.0}
 PER_DOMAIN_SEMANTIC = {"drone": 86.6, "cleanup": 91.5, "pick": 84.0}
 PAPER = {"drone": 69.39, "cleanup": 78.00, "pick": 81.45}
 
 
-def statuses(tr, data: Path, domain: str) -> dict:
-    from nl2ltl_ros.translation.data import read_jsonl
+class Recording:
+    """A translator that counts the statuses of its answers (ok / clarify / error)."""
 
-    res = tr.translate_batch([r["natural"] for r in read_jsonl(data)])
-    out: dict = {}
-    for r in res:
-        out[r.status.value] = out.get(r.status.value, 0) + 1
-    return out
+    def __init__(self, tr):
+        self.tr, self.domain, self.syntax, self.statuses = tr, tr.domain, tr.syntax, Counter()
+
+    def translate_batch(self, texts, batch_size=None):
+        results = self.tr.translate_batch(texts, batch_size)
+        self.statuses.update(r.status.value for r in results)
+        return results
 
 
-def score(model_dir: Path, data: Path, domain: str) -> dict:
-    tr = Translator.load(model_dir, TranslatorConfig(num_threads=1), domain)
+def score(model_dir: Path, data: Path, domain: str, domain_structures: bool = True) -> dict:
+    tr = Recording(LiftedTranslator.load(model_dir, TranslatorConfig(num_threads=1), domain,
+                                         domain_structures=domain_structures))
     m = evaluate_model(model_dir, data, translator=tr, progress=False)
-    m["statuses"] = statuses(tr, data, domain)
+    m["statuses"] = dict(tr.statuses)
     return m
 
 
@@ -81,6 +84,8 @@ def main() -> None:
                "steps": manifest["training"]["steps"], "best_step": manifest["training"]["best_step"],
                "corpus_rows": manifest["data"]["rows"], "load_average": [round(x, 2) for x in load],
                "heldout": score(model, DATASETS / held / "golden-dev.jsonl", held),
+               # the same model answering with the whole pattern library, not the domain's structures
+               "heldout_library_only": score(model, DATASETS / held / "golden-dev.jsonl", held, False),
                "office": score(model, OFFICE, "office"), "wall_seconds": round(time.time() - t0, 1)}
         results[held] = row
         path.write_text(json.dumps(results, indent=2) + "\n")
@@ -94,9 +99,9 @@ def main() -> None:
 def markdown(results: dict) -> str:
     lines = ["Lifted translator, held-out domain: exact / semantic match % on golden-dev; the lifted model",
              "never saw the held-out domain's data or any golden data. Office: 50 hand-written commands.", "",
-             "| held-out domain | trained on | lifted exact | lifted semantic | clarify / error | office exact / semantic |"
-             " per-domain model (Table I bold) exact / semantic | paper BART-large |",
-             "|---|---|---|---|---|---|---|---|"]
+             "| held-out domain | trained on | lifted exact | lifted semantic | clarify / error | library-only exact |"
+             " office exact / semantic | per-domain model (Table I bold) exact / semantic | paper BART-large |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for held in DOMAINS:
         if held not in results:
             continue
@@ -105,6 +110,7 @@ def markdown(results: dict) -> str:
         st = h.get("statuses", {})
         lines.append(f"| {held} | {' + '.join(r['sources'])} + library | **{100 * h['exact']:.1f}** | "
                      f"{100 * h['semantic']:.1f} | {st.get('clarify', 0)} / {st.get('error', 0)} of {h['n']} | "
+                     f"{100 * r['heldout_library_only']['exact']:.1f} | "
                      f"{100 * o['exact']:.1f} / {100 * o['semantic']:.1f} | "
                      f"{PER_DOMAIN[held]} / {PER_DOMAIN_SEMANTIC[held]} | {PAPER[held]} |")
     lines += ["", "Training: " + "; ".join(

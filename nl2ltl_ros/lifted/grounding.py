@@ -18,7 +18,7 @@ from typing import Mapping, Optional
 
 from ..domain import Domain
 from ..ltl.ast import Atom, Formula, atoms, substitute
-from .lexicon import BREAKERS, COLOURS, STOPWORDS, Lexicon, tokens
+from .lexicon import BREAKERS, COLOURS, ORDINALS, STOPWORDS, Lexicon, tokens
 from .patterns import MAX_REFERENCES, PLACEHOLDERS
 
 #: the best AP must beat the runner-up by this much to be chosen
@@ -155,7 +155,12 @@ def find_mentions(text: str, domain: Domain) -> tuple[list[str], list[Mention]]:
     toks = tokens(text)
     mentions = []
     for span in _merge(toks, _runs(toks, lex), lex):
-        status, cands = _resolve(lex.score(_words(toks, span, lex)))
+        while span[1] - span[0] > 1 and lex.spell(toks[span[1] - 1]) in ORDINALS:  # "… the yellow room first"
+            span = (span[0], span[1] - 1)
+        words = _words(toks, span, lex)
+        if words <= ORDINALS:  # "first go to landmark 2"
+            continue
+        status, cands = _resolve(lex.score(words))
         start = span[0]
         before = toks[start - 1] if start > 0 else ""
         if before in COLOURS and before not in lex.vocabulary:  # "the purple room" where none is purple

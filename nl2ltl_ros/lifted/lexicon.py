@@ -20,7 +20,11 @@ from ..domain import Domain
 TOKEN = re.compile(r"[a-z0-9]+|[^\sa-z0-9]")
 NUMBERS = {w: str(i) for i, w in enumerate(
     "zero one two three four five six seven eight nine ten eleven twelve".split())}
-ORDINAL_DIGITS = {"1st": "first", "2nd": "second", "3rd": "third", "4th": "fourth", "5th": "fifth"}
+ORDINAL_DIGITS = {"1st": "first", "2nd": "second", "3rd": "third", "4th": "fourth", "5th": "fifth",
+                  # "1st" read out digit by digit, as in the drone data ("the twond floor")
+                  "onest": "first", "twond": "second", "threerd": "third"}
+#: an ordinal alone is an adverb ("first go to …"), never a reference
+ORDINALS = frozenset("first second third fourth fifth last next".split())
 #: words that refer to the same kind of thing (first entry is the folded form)
 FOLD = {"block": "cube", "object": "cube", "item": "cube", "piece": "cube", "box": "box",
         "coloured": "colored", "colour": "color", "grey": "gray"}

@@ -101,3 +101,9 @@ def test_lifting_a_label_and_grounding_it_round_trip():
     assert ground(g, mapping, drone) == f
     with pytest.raises(GroundingError):
         lift_formula(f, {"alpha": "green_room"})
+
+
+def test_an_ordinal_alone_is_an_adverb_not_a_reference():
+    cmd = lift("first go to landmark two , then the yellow room first", load_domain("drone"))
+    assert dict(cmd.mapping) == {"alpha": "landmark_2", "bravo": "yellow_room"} and not cmd.problems
+    assert dict(lift("go to the onest floor", load_domain("drone")).mapping) == {"alpha": "first_floor"}
