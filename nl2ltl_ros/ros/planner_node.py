@@ -7,6 +7,8 @@ heard.  Publishes, all latched: ``plan`` (nav_msgs/Path, frame ``map``, stamps
 t0 + k·dt, orientation from the attitude state), ``plan_status`` (std_msgs/String,
 JSON per ``msg_schemas/plan_status.schema.json``, sent after its Path, which it
 names by ``path_stamp``) and ``regions`` (visualization_msgs/MarkerArray).
+Subscribes ``odom`` too (nav_msgs/Odometry): a fresh, valid state is the next plan's start
+(``odom_timeout``), and ``plan_status`` says which start was used and why (``flight/start.py``).
 Unreadable input, translations that are not ``ok`` and formulas over the size
 bounds are answered at once (``io`` group); formulas queue for the MILP
 (``work`` group).  A translation already planned (same id and formula, e.g. a
