@@ -4,6 +4,7 @@ node plans from fresh odometry or falls back, saying why (real DDS, the fake pla
 from __future__ import annotations
 
 import math
+import re
 import time
 
 import numpy as np
@@ -109,3 +110,35 @@ def test_unusable_odometry_falls_back_with_the_reason(planner_with_odom, change,
     st = _plan_with(s, pub, msg, f"bad-{change}")
     assert st["start_source"] == "config" and why in st["start_reason"], st
     assert st["status"] == "optimal"  # the plan still comes, from the configured start
+
+
+@pytest.mark.parametrize("node, name, value, why", [
+    ("sim", "rerun", "bogus", "off, spawn, connect:URL or save:FILE"),
+    ("sim", "rate", 0.0, "rate"),
+    ("sim", "start", [1.0, 2.0], "3 (position) or 12"),
+    ("monitor", "substeps", 0, "substeps"),
+])
+def test_flight_nodes_refuse_bad_parameters(session_factory, node, name, value, why):
+    from rclpy.parameter import Parameter
+
+    from nl2ltl_ros.ros.monitor_node import MonitorNode
+    from nl2ltl_ros.ros.params import ConfigError
+    from nl2ltl_ros.ros.sim_node import SimNode
+
+    s = session_factory(nodes=(), client=False)
+    cls = SimNode if node == "sim" else MonitorNode
+    with pytest.raises((ConfigError, ValueError), match=re.escape(why)):
+        cls(context=s.context, parameter_overrides=[Parameter(name, value=value)])
+
+
+def test_sim_starts_where_it_is_told(session_factory):
+    from rclpy.parameter import Parameter
+
+    from nl2ltl_ros.ros.sim_node import SimNode
+
+    s = session_factory(nodes=(), client=False)
+    sim = SimNode(context=s.context, parameter_overrides=[Parameter("start", value=[1.0, 2.0, 1.5])])
+    try:
+        assert np.allclose(sim.drone.state(0.0), [1.0, 2.0, 1.5] + [0.0] * 9)
+    finally:
+        sim.destroy_node()
