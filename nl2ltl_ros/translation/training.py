@@ -175,7 +175,9 @@ def train(config: TrainConfig, callbacks: Sequence = ()) -> TrainResult:
         warmup_steps=int(cfg.warmup_ratio * budget.ceiling), weight_decay=cfg.weight_decay,
         lr_scheduler_type="linear", logging_steps=cfg.logging_steps, save_strategy="no",
         report_to=[], disable_tqdm=not cfg.progress, seed=cfg.seed, dataloader_num_workers=0,
-        remove_unused_columns=False, train_sampling_strategy="group_by_length",  # similar lengths: less padding
+        # random batches: transformers' length grouping sorts each run of 50 batches long to short, a
+        # cyclic curriculum; drone (our corpus) scored 77.9 with it, against 86.6 with random batches before
+        remove_unused_columns=False,
     )
     time_budget = _time_budget_callback(cfg.max_minutes)
     history, best = ValidationHistory(), {}

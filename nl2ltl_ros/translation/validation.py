@@ -63,9 +63,9 @@ class Budget:
 def auto_budget(n_train: int, batch_size: int, *, min_steps: int = 150, max_steps: int = 1200) -> Budget:
     """Steps from corpus size.  Small corpora need many passes and large ones few: the ceiling
     grows with the square root of the number of batches per epoch (75 epochs of a 50-row corpus,
-    6 of a 5,000-row one), clamped to [min_steps, max_steps]."""
+    5 of a 5,000-row one), clamped to [min_steps, max_steps]."""
     per_epoch = max(1, math.ceil(n_train / batch_size))
-    ceiling = int(min(max_steps, max(min_steps, round(80 * math.sqrt(per_epoch)))))
+    ceiling = int(min(max_steps, max(min_steps, round(65 * math.sqrt(per_epoch)))))
     return Budget(floor=max(1, ceiling // 3), ceiling=ceiling, eval_every=max(5, ceiling // 20))
 
 
