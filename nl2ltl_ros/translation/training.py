@@ -133,6 +133,7 @@ def _calibrate(model, tokenizer, manifest: Manifest, out_dir: Path, val_rows) ->
 
     model.eval()
     tr = Translator(model, tokenizer, manifest, TranslatorConfig(num_threads=None, calibrated=False), str(out_dir))
+    val_rows = val_rows[:200]  # enough for a temperature; keeps a time-capped training quick
     results = tr.translate_batch([ex.natural for ex in val_rows])
     return calibrate(points_from_results(results, [ex.formula for ex in val_rows], tr.config.beam_size == 1))
 

@@ -64,7 +64,8 @@ def tiny_bart_base(tmp_path_factory) -> Path:
 def tiny_bart(tiny_bart_base, pick_corpus, tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("models") / "bart-pick"
     train(TrainConfig(domain="pick", train_file=pick_corpus, out_dir=out, base_model=str(tiny_bart_base),
-                      labels="canonical", max_steps=4, batch_size=8, learning_rate=1e-3, progress=False))
+                      labels="canonical", max_steps=4, batch_size=8, learning_rate=1e-3, validation_fraction=0.0,
+                      progress=False))
     return out
 
 
