@@ -81,7 +81,7 @@ def starts(world, n: int, rng: random.Random) -> list[tuple[str, list[float]]]:
                 blo, bhi = world.regions[rng.choice(floors[1:] or floors)].box
                 p = np.array([rng.uniform(4.5, 7.5), rng.uniform(lo[1] + 1, hi[1] - 1),
                               rng.uniform(blo[2] + 0.5, bhi[2] - 0.5)])
-            if world.in_obstacle(p, 0.05) is None and world.in_bounds(p):
+            if not any(o.contains(p, 0.05) for o in world.obstacles) and world.in_bounds(p):
                 break
         out.append((kind, [round(float(v), 3) for v in p]))
     return out
