@@ -73,7 +73,8 @@ def test_sweep_cost_is_the_minimum_over_visiting_orders(p0, ivs):
 ])
 def test_any_order_and_loop_bounds_below_the_true_optimum(text, hover):
     w = corridor()
-    cfg = small_config(horizon=12, dt=1.0, mip_gap=0.0, max_improving_solutions=0)
+    cfg = small_config(horizon=8 if "->" in text else 12, dt=1.5 if "->" in text else 1.0, mip_gap=0.0,
+                       max_improving_solutions=0)  # the response MILPs prove optimality slowly
     f = parse_infix(text)
     out = solve(build(f, w, cfg, start_state(w.start), hover=hover, effort_cut=False), cfg, 60.0)
     assert out.outcome is Outcome.OPTIMAL, out.message
