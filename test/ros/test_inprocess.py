@@ -12,6 +12,7 @@ from fakes import FakePlanner, FakeTranslator
 
 from nl2ltl_ros.ltl import evaluate, from_spot
 from nl2ltl_ros.ros import messages as m
+from nl2ltl_ros.planning.world import BOUNDARY_TOL
 from nl2ltl_ros.ros.convert import path_positions
 
 pytestmark = pytest.mark.ros
@@ -49,7 +50,8 @@ def test_real_planner_path_satisfies_the_formula(session_factory, tmp_path):
     o = a.path.poses[3].pose.orientation
     assert abs(o.x ** 2 + o.y ** 2 + o.z ** 2 + o.w ** 2 - 1) < 1e-9
     assert _satisfies(a.translation["ltl"], a.path, s.planner_node.world, a.status["loop_index"])
-    assert s.planner_node.world.regions["landmark_1"].contains(p).any()
+    # closed regions: the plan may touch landmark_1 on its boundary, at one knot
+    assert s.planner_node.world.regions["landmark_1"].contains(p, BOUNDARY_TOL).any()
 
 
 def test_real_tiny_translator_in_process(session_factory, tiny_model):
