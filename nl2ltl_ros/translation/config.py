@@ -50,7 +50,7 @@ class TrainConfig:
     # picks the best checkpoint and stops training when it stops improving.  0 turns
     # validation off (train the whole budget, keep the last weights).
     validation_fraction: float = 0.1
-    max_validation_rows: int = 400
+    max_validation_rows: int = 200
     patience: int = 4                   # evaluations without a new best before stopping
     # bfloat16 autocast for training matmuls: 1.3-2.6x faster steps measured on a CPU with AMX
     # (None = on where the hardware has fast bf16).  Off by default: Table I's figures are

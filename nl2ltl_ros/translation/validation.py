@@ -62,10 +62,12 @@ class Budget:
 
 def auto_budget(n_train: int, batch_size: int, *, min_steps: int = 150, max_steps: int = 1200) -> Budget:
     """Steps from corpus size.  Small corpora need many passes and large ones few: the ceiling
-    grows with the square root of the number of batches per epoch (75 epochs of a 50-row corpus,
-    5 of a 5,000-row one), clamped to [min_steps, max_steps]."""
+    grows with the fourth root of the number of batches per epoch, 130·b^¼ clamped to
+    [min_steps, max_steps] (75 passes over a 50-row corpus, 2.7 over a 5,500-row one).  Fitted to
+    the step counts that Table I's hand-tuned runs found best (pick ~120, cleanup ~285, drone
+    ~460); drone at 857 steps scored 84.6 against 86.6 at 463."""
     per_epoch = max(1, math.ceil(n_train / batch_size))
-    ceiling = int(min(max_steps, max(min_steps, round(65 * math.sqrt(per_epoch)))))
+    ceiling = int(min(max_steps, max(min_steps, round(130 * per_epoch ** 0.25))))
     return Budget(floor=max(1, ceiling // 3), ceiling=ceiling, eval_every=max(5, ceiling // 20))
 
 
