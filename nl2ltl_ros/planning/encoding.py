@@ -46,7 +46,7 @@ path then satisfies φ whenever the encoding does, except for paths that cross
 a face twice within one step, which the verifier reports.
 
 Sizes: ``T`` (λ, free loop) + ``T`` per positive AP + ``T·(#faces)`` per
-negative AP binaries; ``O(|φ|·N)`` continuous variables and constraints.
+negative AP binaries, + ``T·(#free cells)`` with box obstacles (:mod:`.cells`); ``O(|φ|·N)`` continuous variables and constraints.
 """
 
 from __future__ import annotations
@@ -61,6 +61,7 @@ from ..ltl.grammar import Op
 from .config import PlannerConfig
 from .dynamics import DOUBLE_INTEGRATOR
 from .analysis import needs_steps, polarity  # noqa: F401 - polarity re-exported
+from .cells import free_cells
 from .geometry import RegionConstraints
 from .world import World
 
@@ -80,6 +81,7 @@ class Model:
     hover: bool = True
     knot_faces: dict = None  # atom name → (face rows, face binaries (rows, T)) of its outside side
     obstacle_faces: list = None  # (obstacle, face rows, face binaries (rows, T)) of every obstacle
+    free_cells: tuple = None  # (lo (n, 3), hi (n, 3), cell binaries (n, T)) when obstacles use free cells
 
 
 class _Builder(RegionConstraints):
@@ -233,8 +235,13 @@ def build(formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarray, ho
     hovering, the trace ends ``w_{T-1}^ω``), which removes λ's T binaries.
     """
     b = _Builder(formula, world, cfg, np.asarray(x0, float), hover, dynamics)
-    for obs in world.obstacles:
-        b.obstacle(obs)
+    cells = free_cells(world, cfg.margin)
+    if cells is not None:  # box obstacles: one binary per free cell per step (see .cells)
+        free = (*cells, b.free_space(*cells))
+    else:
+        free = None
+        for obs in world.obstacles:
+            b.obstacle(obs)
     x0 = np.asarray(x0, float)
     if effort_cut and hover and not np.any(x0[6:9]):  # a valid cut (see .bounds; on free loops it slows HiGHS)
         from .bounds import effort_lower_bound
@@ -249,4 +256,4 @@ def build(formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarray, ho
     else:
         b.opti.subject_to(root[0] == 1)
     return Model(b.opti, b.X, b.U, b.lam, b.objective, b.nbin, b.discrete, b.knot_atoms, hover, b.knot_faces,
-                 b.obstacle_faces)
+                 b.obstacle_faces, free)

@@ -22,7 +22,12 @@ of :mod:`.encoding`).  Segment constraints (``segment_constraints``): when ``z_k
 are 0, the face chosen at ``k`` also separates ``P1_k`` and ``p_{k+1}``.  As the
 step's path lies in the hull of ``p_k, P1_k, p_{k+1}`` (see :mod:`.dynamics`),
 the region is then entered or left only on steps where the knots say so.
-Obstacles use the outside form on every step with ``P1`` and ``p_{k+1}``.
+Obstacles use the outside form on every step with ``P1`` and ``p_{k+1}``, or, when they
+are all boxes, the free-space cells of :mod:`.cells`: one binary per cell per step,
+``Σ_c s_ck = 1``, and per hull point and axis ``Σ_c lo_c s_ck ≤ p ≤ Σ_c hi_c s_ck``.  That
+is exact on 0/1 values and, for one point, the convex hull of the union of the cells
+(the disaggregated hull formulation projected), so tighter than a big-M per cell, with
+6 rows per point whatever the number of cells.
 """
 
 from __future__ import annotations
@@ -104,3 +109,14 @@ class RegionConstraints:
             self.obstacle_faces.append((r, rows, fb))
         for pts in (self.P, self.P1, self.P2):
             o.subject_to(ca.vec(ca.mtimes(ar, pts)) >= ca.vec(bb - relax))
+
+    def free_space(self, lo: np.ndarray, hi: np.ndarray) -> ca.MX:
+        """Each step (its three hull points) inside one of the cells ``[lo_c, hi_c]`` → cell binaries (n, T)."""
+        o, T = self.opti, self.T
+        s = self.binary(len(lo), T)
+        o.subject_to(ca.sum1(s).T == 1)
+        low, high = ca.mtimes(ca.DM(lo.T), s), ca.mtimes(ca.DM(hi.T), s)  # (3, T): the chosen cell's box
+        for pts in (self.P, self.P1, self.P2):
+            o.subject_to(ca.vec(pts) >= ca.vec(low))
+            o.subject_to(ca.vec(pts) <= ca.vec(high))
+        return s

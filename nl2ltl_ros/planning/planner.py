@@ -5,7 +5,8 @@ Stages, each a method and each timed in :class:`~.results.Timing`:
 1. ``_parse``: text → formula, atoms checked against the world (ERROR, no model built);
 2. ``_start_state``: the start checked (ERROR);
 3. geometric pre-checks (:mod:`.precheck`): INFEASIBLE with a proof;
-4. ``_search``: the coarse-to-fine shortcut (:mod:`.refine`), then the full lasso MILP
+4. ``_search``: the coarse-to-fine shortcut (:mod:`.refine`; with obstacles a second,
+   finer coarse plan when the first fails), then the full lasso MILP
    (:mod:`.encoding`) for each allowed loop kind, within what is left of ``time_limit``;
    it ends in one :class:`~.solve.SolveOutcome`;
 5. ``_finish``: the outcome's status, independent verification (:mod:`.verify`) and the
@@ -142,25 +143,39 @@ class Planner:
         from .solve import Outcome
 
         note = ""
-        ccfg = coarse_config(cfg, formula)
-        if ccfg is not None:
+        for ccfg in self._coarse_configs(cfg, formula):
             with timing.stage("coarse"):
                 coarse = Planner(ccfg, self.world, self.dynamics).plan(formula, start=x0)
-            if coarse.ok:
-                hover = coarse.loop_index == ccfg.horizon - 1
-                share = min(deadline, time.perf_counter() + cfg.refine_time_share * cfg.time_limit)
-                out = self._solve(formula, cfg, x0, hover, share, timing, coarse)
-                if out.outcome in (Outcome.OPTIMAL, Outcome.FEASIBLE, Outcome.BUILD_FAILED):
-                    return _Attempt(out, hover, refined=out.outcome is not Outcome.BUILD_FAILED)
-                note = f" (the coarse-to-fine shortcut found none: {out.outcome.value})"
-            else:
+            if not coarse.ok:
                 note = f" (coarse plan: {coarse.status.value})"
+                continue
+            hover = coarse.loop_index == ccfg.horizon - 1
+            share = min(deadline, time.perf_counter() + cfg.refine_time_share * cfg.time_limit)
+            out = self._solve(formula, cfg, x0, hover, share, timing, coarse)
+            if out.outcome in (Outcome.OPTIMAL, Outcome.FEASIBLE, Outcome.BUILD_FAILED):
+                return _Attempt(out, hover, refined=out.outcome is not Outcome.BUILD_FAILED)
+            note = f" (the coarse-to-fine shortcut found none: {out.outcome.value})"
+            break
         loops = {"auto": (True, False), "hover": (True,), "free": (False,)}[cfg.loop]
         for hover in loops:
             out = self._solve(formula, cfg, x0, hover, deadline, timing)
             if out.outcome is not Outcome.INFEASIBLE:
                 break
         return _Attempt(out, hover, note=note)
+
+    def _coarse_configs(self, cfg: PlannerConfig, formula: Formula) -> list:
+        """The coarse plans to try in turn: ``coarse_factor``, and with obstacles also half of it,
+        since a path through doorways spends a step per free cell it crosses (see :mod:`.cells`)
+        and a coarse plan of few long steps often cannot fit."""
+        first = coarse_config(cfg, formula)
+        if first is None:
+            return []
+        out = [first]
+        if self.world.obstacles and cfg.coarse_factor // 2 > 1:
+            second = coarse_config(cfg.replace(coarse_factor=cfg.coarse_factor // 2), formula)
+            if second is not None:  # twice the steps, twice the time share
+                out.append(second.replace(time_limit=2 * second.time_limit))
+        return out
 
     def _solve(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, deadline: float,
                timing: Timing, coarse: Optional[PlanResult] = None):

@@ -14,6 +14,7 @@ schedule is close to the fine one's.  So (``coarse_factor = r``):
        z^a_k ≤ max{ [p^c_j ∈ a] : |k − ρ j| ≤ r }              (being inside a)
        f^a_{i,k} ≤ max{ [a_i·p^c_j ≥ b_i] : |k − ρ j| ≤ r }     (leaving a by face i;
                                                                   obstacles alike)
+       s^c_k ≤ max{ [p^c_j ∈ cell c] : |k − ρ j| ≤ r }           (free cells, box obstacles)
        λ_k ≤ [|k − ρ l^c| ≤ r]                                   (loop start)
 
    with ``ρ = T / T_c`` and ``p^c_j`` the coarse knots.  Continuous variables
@@ -39,6 +40,7 @@ import numpy as np
 
 from ..ltl.ast import Formula, Unary, subformulas
 from ..ltl.grammar import Op
+from .cells import cells_holding
 from .config import PlannerConfig
 from .results import PlanResult
 from .world import BOUNDARY_TOL, World
@@ -95,6 +97,9 @@ def restrict_to_schedule(model: "Model", coarse: PlanResult, world: World, cfg: 
     for r, rows, fb in model.obstacle_faces or []:  # pass each obstacle on the side the coarse plan did
         separates = P @ r.A[rows].T >= r.b[rows][None, :] - 1e-6
         o.subject_to(ca.vec(fb) <= ca.vec(ca.DM(_windows(separates, T, rho, width))))
+    if model.free_cells is not None:  # stay in the free cells the coarse knots were in
+        lo, hi, s = model.free_cells
+        o.subject_to(ca.vec(s) <= ca.vec(ca.DM(_windows(cells_holding(lo, hi, P), T, rho, width))))
     if not model.hover:
         loop = np.zeros((Tc, 1))
         loop[min(max(coarse.loop_index, 0), Tc - 1)] = 1
