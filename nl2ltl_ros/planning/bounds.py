@@ -26,7 +26,8 @@ Targets that are not boxes are skipped (still valid).
 
 from __future__ import annotations
 
-from itertools import product
+from functools import lru_cache
+from itertools import permutations, product
 from typing import Optional
 
 import numpy as np
@@ -175,8 +176,68 @@ def effort_lower_bound(formula: Formula, world: World, start: np.ndarray, horizo
     if len(boxes_all) > 1:
         cost = sum(_sweep_cost(float(start[i]), [(b[0][i], b[1][i]) for b in boxes_all]) for i in range(3))
         best = max(best, factor * cost / tau)
+        best = max(best, factor * _interleaved_cost(chains, world, start, _firsts(formula)) / tau)
     loop_boxes = [b for b in (_box(t, world) for t in cycle) if b is not None]
     if len(loop_boxes) > 1:
         span = sum(max(0.0, max(b[0][i] for b in loop_boxes) - min(b[1][i] for b in loop_boxes)) for i in range(3))
         best = max(best, 8.0 * span / (horizon * dt))
     return best
+
+
+MAX_INTERLEAVED = 5  # targets; beyond, the enumeration costs more than the bound is worth
+
+
+def _firsts(formula: Formula) -> list:
+    """``(q, p)`` for each ``¬p U q`` conjunct (propositional): every visit of ``p`` comes at or
+    after the first visit of ``q``."""
+    out = []
+    for c in conjuncts(formula):
+        if isinstance(c, Binary) and c.op is Op.UNTIL and is_propositional(c.right) \
+                and isinstance(c.left, Unary) and c.left.op is Op.NOT and is_propositional(c.left.operand):
+            out.append((c.right, c.left.operand))
+    return out
+
+
+def _interleaved_cost(chains: list, world: World, start: np.ndarray, firsts=()) -> float:
+    """``min`` over the visiting orders that keep each chain's order of ``Σ_i`` (axis-``i`` legs cost).
+
+    The sweep bound lets every axis pick its own order; a path visits the targets in one
+    order, the same on all axes, so the least sum over shared orders is also a bound.  Valid
+    only when every target is a distinct formula (one visit could serve two chains that name
+    the same target); chains that are prefixes of others (response extensions) are dropped.
+    ``firsts`` (``¬p U q``: ``q`` first) orders two targets when ``q`` is a chain of its own, so
+    that its visit in the order may be its first one."""
+    seqs = [tuple(c) for c in chains if c]
+    seqs = [c for c in seqs if not any(d != c and d[:len(c)] == c for d in seqs)]
+    seqs = list(dict.fromkeys(seqs))
+    flat = [t for c in seqs for t in c]
+    if len(flat) < 2 or len(flat) > MAX_INTERLEAVED or len(set(flat)) < len(flat):
+        return 0.0
+    boxes = [_box(t, world) for t in flat]
+    if any(b is None for b in boxes):
+        return 0.0
+    ivs = tuple(tuple((float(b[0][i]), float(b[1][i])) for b in boxes) for i in range(3))
+    chain_of = tuple(j for j, c in enumerate(seqs) for _ in c)
+    before = tuple((flat.index(q), flat.index(p)) for q, p in firsts
+                   if q in flat and p in flat and (q,) in seqs)
+    return _best_order(tuple(float(v) for v in start[:3]), ivs, chain_of, before)
+
+
+@lru_cache(maxsize=4096)
+def _best_order(start: tuple, ivs: tuple, chain_of: tuple, before: tuple = ()) -> float:
+    best = np.inf
+    n = len(chain_of)
+    for order in permutations(range(n)):
+        at = {k: pos for pos, k in enumerate(order)}
+        if any(at[a] > at[b] for a, b in before):
+            continue
+        if any([k for k in order if chain_of[k] == j] != sorted(k for k in order if chain_of[k] == j)
+               for j in set(chain_of)):  # keep each chain's own order
+            continue
+        cost = 0.0
+        for i in range(3):
+            cost += _legs_cost(start[i], [ivs[i][k] for k in order])
+            if cost >= best:
+                break
+        best = min(best, cost)
+    return float(best) if np.isfinite(best) else 0.0

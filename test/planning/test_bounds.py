@@ -80,3 +80,23 @@ def test_any_order_and_loop_bounds_below_the_true_optimum(text, hover):
     assert out.outcome is Outcome.OPTIMAL, out.message
     lb = effort_lower_bound(f, w, w.start, cfg.horizon, cfg.dt, hover=hover)
     assert 0 < lb <= out.objective + 1e-6
+
+
+@pytest.mark.parametrize("text", ["F a & F b", "F a & F b & F c", "! b U a & F b"])
+def test_one_visiting_order_for_all_axes_is_a_tighter_bound_still_below_the_optimum(text):
+    """a lies east of the start, b north, c north-east: the sweep bound lets x and y each take
+    their own order; a real path takes one, so the shared-order bound is larger and still valid."""
+    from nl2ltl_ros.planning import World
+    from nl2ltl_ros.planning.world import Region
+
+    regions = {"a": Region.from_box("a", [3, 0, 0], [4, 1, 1]), "b": Region.from_box("b", [0, 3, 0], [1, 4, 1]),
+               "c": Region.from_box("c", [3, 3, 0], [4, 4, 1])}
+    w = World("square", np.zeros(3), np.array([4.0, 4.0, 1.0]), regions, (), np.array([0.5, 0.5, 0.5]))
+    cfg = small_config(horizon=10, dt=1.0, mip_gap=0.0, max_improving_solutions=0)
+    f = parse_infix(text)
+    out = solve(build(f, w, cfg, start_state(w.start), hover=True, effort_cut=False), cfg, 60.0)
+    assert out.outcome is Outcome.OPTIMAL, out.message
+    lb = effort_lower_bound(f, w, w.start, cfg.horizon, cfg.dt, hover=True)
+    names = [n for n in "abc" if n in text]
+    sweep = sum(_sweep_cost(0.5, [(regions[n].box[0][i], regions[n].box[1][i]) for n in names]) for i in range(3))
+    assert 2 * sweep / ((cfg.horizon - 1) * cfg.dt) < lb <= out.objective + 1e-6
