@@ -157,8 +157,9 @@ def effort_lower_bound(formula: Formula, world: World, start: np.ndarray, horizo
     rest: each monotone leg of ``D_j`` in ``t_j`` costs ``≥ 2·D_j/t_j``, giving ``2·C/τ``.  A free
     loop may end moving, so its last leg costs only ``≥ D/t``: ``C/τ``.  ``C`` (per axis, summed) is
     the largest of the ordered-chain costs (:func:`_legs_cost`) and the any-order sweep over all
-    targets (:func:`_sweep_cost`).  The loop of a lasso is periodic and must touch every ``G F``
-    target each period: per axis two legs across their span ``R``, ``≥ 8·R/(T·dt)``.
+    targets (:func:`_sweep_cost`), or over one shared order (:func:`_interleaved_cost`).  The loop
+    of a lasso is periodic and must touch every ``G F`` target each period: per axis two legs
+    across their span ``R``, plus the way there from the start (:func:`_lasso_cost`).
     """
     if horizon < 2:
         return 0.0
@@ -179,9 +180,25 @@ def effort_lower_bound(formula: Formula, world: World, start: np.ndarray, horizo
         best = max(best, factor * _interleaved_cost(chains, world, start, _firsts(formula)) / tau)
     loop_boxes = [b for b in (_box(t, world) for t in cycle) if b is not None]
     if len(loop_boxes) > 1:
-        span = sum(max(0.0, max(b[0][i] for b in loop_boxes) - min(b[1][i] for b in loop_boxes)) for i in range(3))
-        best = max(best, 8.0 * span / (horizon * dt))
+        best = max(best, sum(_lasso_cost(float(start[i]), [(b[0][i], b[1][i]) for b in loop_boxes])
+                             for i in range(3)) / (horizon * dt))
     return best
+
+
+def _lasso_cost(p0: float, intervals: list[tuple[float, float]]) -> float:
+    """``C`` with ``∫|u| ≥ C / (T·dt)`` on one axis for a lasso from rest at ``p0`` whose loop
+    touches every interval each period.
+
+    The loop's range ``[a, b]`` must reach ``[m, M]`` (``m`` = least upper end, ``M`` = largest
+    lower end); a periodic velocity over a range ``R`` costs ``≥ 8R/P`` per period ``P`` (two legs),
+    and the prefix from rest over the distance ``D`` to the range ``≥ D/t₁``, in disjoint times
+    ``t₁ + P ≤ T·dt``, so ``≥ (√(8R) + √D)² / (T·dt)``.  Stretching the loop to ``p0`` instead
+    (``D = 0``) gives ``8(R + D)``; both ends of that linear trade are taken, the least kept."""
+    m, big = min(hi for _, hi in intervals), max(lo for lo, _ in intervals)
+    if big <= m:  # the intervals overlap: the loop may stand still in [big, m]
+        return float(max(0.0, big - p0, p0 - m))
+    span, dist = big - m, max(0.0, m - p0, p0 - big)
+    return float(min((np.sqrt(8 * span) + np.sqrt(dist)) ** 2, 8 * (span + dist)))
 
 
 MAX_INTERLEAVED = 5  # targets; beyond, the enumeration costs more than the bound is worth
