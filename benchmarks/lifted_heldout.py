@@ -65,17 +65,21 @@ def main() -> None:
     ap.add_argument("--max-steps", type=int, default=LIFTED_MAX_STEPS)
     ap.add_argument("--max-minutes", type=float, default=LIFTED_MAX_MINUTES)
     ap.add_argument("--train-only", action="store_true", help="train the models, score nothing")
+    ap.add_argument("--per-pattern", type=int, default=None,
+                    help="generic formulas per library pattern (default: train_lifted's); results keyed '<held>@<n>'")
     args = ap.parse_args()
     OUT.mkdir(parents=True, exist_ok=True)
     path = OUT / "heldout.json"
     results = json.loads(path.read_text()) if path.is_file() else {}
     for held in args.heldout:
         sources = [d for d in DOMAINS if d != held]
-        model = args.work / f"lifted-without-{held}"
+        key = held if args.per_pattern is None else f"{held}@{args.per_pattern}"
+        model = args.work / f"lifted-without-{key}"
+        extra = {} if args.per_pattern is None else {"per_pattern": args.per_pattern}
         t0 = time.time()
         if not (args.reuse and (model / "nl2ltl_manifest.json").is_file()):
             train_lifted(sources, model, num_threads=1, max_steps=args.max_steps, max_minutes=args.max_minutes,
-                         progress=True)
+                         progress=True, **extra)
         if args.train_only:
             continue
         manifest = json.loads((model / "nl2ltl_manifest.json").read_text())
@@ -87,9 +91,9 @@ def main() -> None:
                # the same model answering with the whole pattern library, not the domain's structures
                "heldout_library_only": score(model, DATASETS / held / "golden-dev.jsonl", held, False),
                "office": score(model, OFFICE, "office"), "wall_seconds": round(time.time() - t0, 1)}
-        results[held] = row
+        results[key] = row
         path.write_text(json.dumps(results, indent=2) + "\n")
-        print(f"held out {held}: exact {100 * row['heldout']['exact']:.1f} semantic "
+        print(f"held out {key}: exact {100 * row['heldout']['exact']:.1f} semantic "
               f"{100 * row['heldout']['semantic']:.1f}; office exact {100 * row['office']['exact']:.1f} "
               f"(load {load[0]:.2f})", flush=True)
     if not args.train_only:
@@ -102,13 +106,11 @@ def markdown(results: dict) -> str:
              "| held-out domain | trained on | lifted exact | lifted semantic | clarify / error | library-only exact |"
              " office exact / semantic | per-domain model (Table I bold) exact / semantic | paper BART-large |",
              "|---|---|---|---|---|---|---|---|---|"]
-    for held in DOMAINS:
-        if held not in results:
-            continue
-        r = results[held]
+    for key in sorted(results, key=lambda k: (DOMAINS.index(k.split("@")[0]), k)):
+        held, r = key.split("@")[0], results[key]
         h, o = r["heldout"], r["office"]
         st = h.get("statuses", {})
-        lines.append(f"| {held} | {' + '.join(r['sources'])} + library | **{100 * h['exact']:.1f}** | "
+        lines.append(f"| {key} | {' + '.join(r['sources'])} + library | **{100 * h['exact']:.1f}** | "
                      f"{100 * h['semantic']:.1f} | {st.get('clarify', 0)} / {st.get('error', 0)} of {h['n']} | "
                      f"{100 * r['heldout_library_only']['exact']:.1f} | "
                      f"{100 * o['exact']:.1f} / {100 * o['semantic']:.1f} | "

@@ -88,7 +88,7 @@ def lift_rows(rows: list[dict], domain: Domain, report: LiftedCorpusReport, max_
     return out
 
 
-def synthesize_lifted(sources: list[str], *, seed: int = 0, per_pattern: int = 40, per_sentence: int = 10,
+def synthesize_lifted(sources: list[str], *, seed: int = 0, per_pattern: int = 150, per_sentence: int = 10,
                       max_rows_per_source: int = 5000, progress: bool = False) -> tuple[list[dict], LiftedCorpusReport]:
     """The lifted training corpus from the named source domains (names or YAML paths) and the
     generic references.  Deterministic under ``seed``."""

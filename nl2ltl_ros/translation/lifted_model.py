@@ -43,7 +43,7 @@ def is_lifted(manifest: Manifest) -> bool:
     return manifest.domain == LIFTED_DOMAIN
 
 
-def train_lifted(domains: Sequence[str], out_dir: Union[str, Path], *, seed: int = 0, per_pattern: int = 60,
+def train_lifted(domains: Sequence[str], out_dir: Union[str, Path], *, seed: int = 0, per_pattern: int = 150,
                  per_sentence: int = 10, callbacks: Sequence = (), **train_options):
     """Synthesize the lifted corpus of ``domains`` and train on it; ``train_options`` are
     :class:`TrainConfig` fields (max_steps, max_minutes, num_threads, progress, …)."""
