@@ -30,12 +30,23 @@ def _encode(lean, tokenizer, texts: list[str], max_source_tokens: int, rows_per_
 
 
 def _allowed_mask(constraint: TokenConstraint, prefixes: list[tuple], vocab: int, codec: LabelCodec) -> torch.Tensor:
-    """0 where a token may follow each prefix, −inf elsewhere (the searches' constraint step)."""
+    """0 where a token may follow each prefix, −inf elsewhere (the searches' constraint step).
+    Allowed-token index tensors are cached per prefix on the constraint, so a step is one dict
+    lookup per row and one scatter."""
+    cache = constraint.__dict__.setdefault("_allowed_ids", {})
+    if len(cache) > 200_000:  # grammar decoding can reach many prefixes: bound the memory
+        cache.clear()
+    cols = []
+    for prefix in prefixes:
+        ids = cache.get(prefix)
+        if ids is None:
+            s = constraint.state_for(prefix)
+            allowed = sorted(constraint.allowed_next(s)) if s is not None else [codec.eos_id, codec.pad_id]
+            ids = cache[prefix] = torch.tensor(allowed, dtype=torch.long)
+        cols.append(ids)
+    rows = torch.repeat_interleave(torch.arange(len(prefixes)), torch.tensor([len(c) for c in cols]))
     mask = torch.full((len(prefixes), vocab), float("-inf"))
-    for b, prefix in enumerate(prefixes):
-        s = constraint.state_for(prefix)
-        allowed = list(constraint.allowed_next(s)) if s is not None else [codec.eos_id, codec.pad_id]
-        mask[b, allowed] = 0.0
+    mask[rows, torch.cat(cols)] = 0.0
     return mask
 
 

@@ -161,10 +161,8 @@ class LeanBert2Bert:
         rows per command, command-major (rows n·k … n·k + k − 1 belong to command n)."""
         keep = attention_mask.bool()[:, None, None, :]  # (N, 1, 1, S)
         x = self._encode(input_ids, keep)
-        k = rows_per_command
-        cross = [tuple(t.repeat_interleave(k, dim=0) for t in F.linear(x, *L.ckv).chunk(2, dim=-1))
-                 for L in self._dec]
-        return LeanDecodingState(cross, keep.repeat_interleave(k, dim=0))
+        cross = [F.linear(x, *L.ckv).chunk(2, dim=-1) for L in self._dec]  # per command, not per row
+        return LeanDecodingState(cross, keep, rows_per_command)
 
     @torch.inference_mode()
     def step(self, state: "LeanDecodingState", tokens: torch.Tensor) -> torch.Tensor:
@@ -174,8 +172,11 @@ class LeanBert2Bert:
             q, k, v = F.linear(x, *L.qkv).chunk(3, dim=-1)
             k, v = state.append(i, k, v)
             x = _norm(x + F.linear(_attend(q, k, v, L.heads), *L.o), L.ln1)
+            # a command's rows all read the same encoder states: its k rows are one query block
             ck, cv = state.cross[i]
-            x = _norm(x + F.linear(_attend(F.linear(x, *L.cq), ck, cv, L.heads, state.cross_mask), *L.co), L.ln2)
+            q = F.linear(x, *L.cq).reshape(ck.shape[0], -1, x.shape[-1])  # (N, k, H)
+            c = _attend(q, ck, cv, L.heads, state.cross_mask).reshape(x.shape)
+            x = _norm(x + F.linear(c, *L.co), L.ln2)
             x = _feed_forward(x, L)
         state.length += 1
         h = _norm(F.gelu(F.linear(x, *self._t)), self._tln)
@@ -183,12 +184,13 @@ class LeanBert2Bert:
 
 
 class LeanDecodingState:
-    """Cross-attention keys/values (1 or B, S, H) with their padding mask, and the self-attention
-    cache (B, t, H)."""
+    """Cross-attention keys/values (N, S, H) of N commands with their padding mask, and the
+    self-attention cache (B, t, H) of their B = N·k rows (command-major)."""
 
-    def __init__(self, cross: list, cross_mask: Optional[torch.Tensor] = None):
+    def __init__(self, cross: list, cross_mask: Optional[torch.Tensor] = None, rows_per_command: Optional[int] = None):
         self.cross = cross
-        self.cross_mask = cross_mask  # (B, 1, 1, S), None when unpadded
+        self.cross_mask = cross_mask  # (N, 1, 1, S), None when unpadded (one command)
+        self.rows_per_command = rows_per_command  # None: one command, all rows are its hypotheses
         self.keys: list[Optional[torch.Tensor]] = [None] * len(cross)
         self.values: list[Optional[torch.Tensor]] = [None] * len(cross)
         self.length = 0
@@ -203,8 +205,11 @@ class LeanDecodingState:
     def reorder(self, rows: torch.Tensor) -> None:
         """Keep the cache rows ``rows (B,)``: the hypotheses that survive a beam step, in their new order
         (a batch also drops the rows of finished commands this way)."""
-        if self.cross_mask is not None:  # per-row encoder states (a batch): they follow the rows
-            self.cross = [(k.index_select(0, rows), v.index_select(0, rows)) for k, v in self.cross]
-            self.cross_mask = self.cross_mask.index_select(0, rows)
+        if self.rows_per_command is not None:  # a batch: keep the encoder states of the commands that stay
+            k = self.rows_per_command
+            commands = rows.view(-1, k)[:, 0] // k
+            if len(commands) != self.cross[0][0].shape[0]:
+                self.cross = [(ck.index_select(0, commands), cv.index_select(0, commands)) for ck, cv in self.cross]
+                self.cross_mask = self.cross_mask.index_select(0, commands)
         self.keys = [None if k is None else k.index_select(0, rows) for k in self.keys]
         self.values = [None if v is None else v.index_select(0, rows) for v in self.values]
