@@ -57,13 +57,22 @@ def load_translator(node: "TranslatorNode") -> Any:
     node.translator_config = declare_config(node, TranslatorConfig)
     model_dir = node.settings.model_dir or str(default_model_dir(node.settings.domain))
     try:
-        return Translator.load(model_dir, node.translator_config)
+        return Translator.load(model_dir, node.translator_config, node.settings.domain)  # domain: lifted models
     except Exception as e:  # noqa: BLE001 - ModelLoadError and whatever loading raises
         hint = ""
         if not node.settings.model_dir and not Path(model_dir).exists():
             hint = (" (no model_dir given and the default embedded model is not trained yet: "
                     "run `nl2ltl-ros demo` once, or set model_dir)")
         raise StartError(f"cannot load the translation model from {model_dir}: {e}{hint}") from e
+
+
+def _domain_name(domain: str) -> Optional[str]:
+    """The name inside a domain YAML path (``domain:=/path/office.yaml``), else None."""
+    if not domain.endswith((".yaml", ".yml")):
+        return None
+    from ..domain import load_domain
+
+    return load_domain(domain).name
 
 
 class TranslatorNode(QueuedWorkerNode):
@@ -82,7 +91,7 @@ class TranslatorNode(QueuedWorkerNode):
         else:
             self.translator_config = getattr(translator, "config", None)
         dom = getattr(getattr(translator, "domain", None), "name", None)
-        if dom is not None and dom != self.settings.domain:
+        if dom is not None and dom not in (self.settings.domain, _domain_name(self.settings.domain)):
             raise ConfigError(f"domain={self.settings.domain!r} but the model was trained for {dom!r}")
         self.translator = translator
         self.model_name = str(getattr(translator, "name", "") or type(translator).__name__)
