@@ -15,6 +15,7 @@ Writes ``benchmarks/results/lifted/heldout.{json,md}``.  One training at a time,
 from __future__ import annotations
 
 import argparse
+import inspect
 import json
 import os
 import time
@@ -27,6 +28,7 @@ from nl2ltl_ros.cli.lifted_train import LIFTED_MAX_MINUTES, LIFTED_MAX_STEPS  # 
 from nl2ltl_ros.translation.lifted_model import LiftedTranslator, train_lifted
 
 DOMAINS = ("drone", "cleanup", "pick")
+DEFAULT_PER_PATTERN = inspect.signature(train_lifted).parameters["per_pattern"].default
 REPO = Path(__file__).resolve().parents[1]
 DATASETS = Path(os.environ.get("NL2LTL_DATASETS", REPO.parent / "shared" / "datasets"))
 OFFICE = REPO / "benchmarks" / "data" / "office_test.jsonl"
@@ -73,7 +75,7 @@ def main() -> None:
     results = json.loads(path.read_text()) if path.is_file() else {}
     for held in args.heldout:
         sources = [d for d in DOMAINS if d != held]
-        key = held if args.per_pattern is None else f"{held}@{args.per_pattern}"
+        key = f"{held}@{args.per_pattern or DEFAULT_PER_PATTERN}"
         model = args.work / f"lifted-without-{key}"
         extra = {} if args.per_pattern is None else {"per_pattern": args.per_pattern}
         t0 = time.time()
