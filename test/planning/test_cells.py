@@ -38,13 +38,16 @@ def test_cells_cover_free_space_and_miss_every_obstacle():
     assert len(lo) < 40  # far fewer than the walls' faces (14 boxes, 5-6 faces each)
 
 
-def test_worlds_without_box_obstacles_keep_the_face_encoding():
-    cfg = small_config()
-    assert free_cells(corridor(), cfg.margin) is None
-    m = build(parse_infix("F b"), corridor(obstacles=[WALL_1]), cfg, start_state([0.5, 2.0, 1.5]))
+def test_box_obstacles_use_cells_and_polytope_obstacles_keep_the_face_encoding():
+    cfg, x0, f = small_config(), start_state([0.5, 2.0, 1.5]), parse_infix("F b")
+    assert free_cells(corridor(), cfg.margin) is None  # no obstacles: nothing changes
+    m = build(f, corridor(obstacles=[WALL_1]), cfg, x0)
     assert m.free_cells is not None and not m.obstacle_faces
     lo, hi, s = m.free_cells
     assert s.shape == (len(lo), cfg.horizon)
+    tri = corridor().regions["tri"]  # a prism with a slanted face: not a box
+    m = build(f, corridor(obstacles=[Region("pillar", tri.A, tri.b)]), cfg, x0)
+    assert m.free_cells is None and len(m.obstacle_faces) == 1
 
 
 def test_doorways_force_a_detour_and_the_dense_path_never_enters_a_wall():
