@@ -14,8 +14,10 @@
     beam_size: 5
     top_k: 5
     confidence_threshold: 0.5 # below it: status clarify (the robot should ask)
+    target_error_rate: 0.0    # > 0: set the threshold from the model's calibration at this error rate
+    calibrated: true          # temper confidences by the model's fitted temperature
     max_input_chars: 2000
     max_source_tokens: 64
     length_penalty: 0.0
-    num_threads: 0            # torch threads; 0 = torch's default
+    num_threads: 1            # torch threads (0 = torch's default); 1 is fastest on a busy 2-core CPU
     lean_decoding: true       # embedded model: own forward pass and search, not generate (same answers)
