@@ -156,23 +156,88 @@ def load_params_file(path: Union[str, Path], node_names: Union[str, Sequence[str
 
 # --- argparse -----------------------------------------------------------------------------------
 
-def add_arguments(parser, cls: type, names: Optional[Iterable[str]] = None) -> None:
-    """``--field-name`` flags for ``cls``'s fields (default None: "keep the config's value")."""
+def _sample(f: dataclasses.Field, m: FieldMeta) -> Any:
+    """A value of the field's type: its default, else its ``none_as``, else its factory's value."""
+    if f.default is not dataclasses.MISSING and f.default is not None:
+        return f.default
+    if m.none_as is not None:
+        return m.none_as
+    if f.default_factory is not dataclasses.MISSING:  # type: ignore[misc]
+        return f.default_factory()  # type: ignore[misc]
+    return ""
+
+
+def _number_list(text: str) -> list:
+    """``6,4,1`` (or ``[6, 4, 1]``) -> ``[6.0, 4.0, 1.0]``; empty -> ``[]``."""
+    import argparse
+
+    body = text.strip().strip("[]").strip()
+    try:
+        return [float(v) for v in body.split(",")] if body else []
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {text!r}") from None
+
+
+def add_arguments(parser, cls: type, names: Optional[Iterable[str]] = None, *,
+                  aliases: Optional[Mapping[str, Sequence[str]]] = None,
+                  notes: Optional[Mapping[str, str]] = None) -> None:
+    """``--field-name`` flags for ``cls``'s fields (default None: "keep the config's value").
+
+    Help, range and choices come from the field's metadata; ``aliases`` adds
+    other flag names for a field (``{"num_threads": ["--threads"]}``) and
+    ``notes`` a sentence to its help.  Bools get ``--x/--no-x``, lists a
+    comma-separated value (``--start 6,4,1``).  Ranges are checked where the
+    config is built (:func:`problems`), so a bad value gets the same one-line
+    error from a flag, a YAML file or a ROS parameter.
+    """
     import argparse
 
     wanted = None if names is None else list(names)
+    aliases = aliases or {}
+    notes = notes or {}
     for f in dataclasses.fields(cls):
         if wanted is not None and f.name not in wanted:
             continue
         m = field_meta(f)
-        flag = "--" + f.name.replace("_", "-")
+        flags = ["--" + f.name.replace("_", "-"), *aliases.get(f.name, ())]
+        sample = _sample(f, m)
         default = f.default if f.default is not dataclasses.MISSING else None
         extra = f" ({range_text(m)})" if (m.choices or m.min is not None or m.max is not None) else ""
-        helptext = f"{m.help}{extra}; default {default!r}" if default is not None else m.help + extra
-        if isinstance(default, bool):
-            parser.add_argument(flag, dest=f.name, default=None, action=argparse.BooleanOptionalAction,
+        helptext = m.help + extra
+        if f.name in notes:
+            helptext += "; " + notes[f.name]
+        if default is not None:
+            helptext += f"; default {default!r}"
+        helptext = helptext.replace("%", "%%")
+        if isinstance(sample, bool):
+            parser.add_argument(*flags, dest=f.name, default=None, action=argparse.BooleanOptionalAction,
                                 help=helptext)
             continue
-        kind = type(default) if isinstance(default, (int, float, str)) else str
-        parser.add_argument(flag, dest=f.name, type=kind, default=None,
-                            choices=list(m.choices) or None, help=helptext.replace("%", "%%"))
+        if isinstance(sample, (list, tuple)):
+            parser.add_argument(*flags, dest=f.name, type=_number_list, default=None, metavar="X,Y,...",
+                                help=helptext)
+            continue
+        kind = type(sample) if isinstance(sample, (int, float, str)) else str
+        parser.add_argument(*flags, dest=f.name, type=kind, default=None,
+                            choices=list(m.choices) or None, help=helptext)
+
+
+def args_changes(args: Any, cls: type) -> dict:
+    """The fields of ``cls`` given on the command line (see :func:`add_arguments`).
+
+    A field whose ROS form stands ``none_as`` for None (``num_threads`` 0:
+    torch's default) gets None back for that value.  A value out of its range
+    raises ValueError with one line naming the flag's field and the range, before
+    any of the config's own checks can word it differently.
+    """
+    out = {}
+    for f in dataclasses.fields(cls):
+        v = getattr(args, f.name, None)
+        if v is None:
+            continue
+        m = field_meta(f)
+        problem = value_problem(f.name, v, m)
+        if problem:
+            raise ValueError(problem)
+        out[f.name] = None if (m.none_as is not None and v == m.none_as) else v
+    return out

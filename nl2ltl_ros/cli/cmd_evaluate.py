@@ -7,7 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-from .cmd_translate import add_decoding_arguments
+from .cmd_translate import add_decoding_arguments, translator_config
 
 HELP = "exact/semantic/top-k accuracy of a trained model on a labelled JSON Lines file"
 
@@ -24,13 +24,14 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..translation import ModelLoadError, evaluate_model
+    from ..translation import ModelLoadError, Translator, evaluate_model
     from ..translation.evaluation import metrics_markdown
 
     try:
-        m = evaluate_model(args.model, args.data, decoding=args.decoding, top_k=args.top_k,
-                           beam_size=args.beam_size, limit=args.limit, num_threads=args.threads,
-                           batch_size=args.batch_size)
+        cfg = translator_config(args)
+        m = evaluate_model(args.model, args.data, decoding=cfg.decoding, top_k=cfg.top_k, beam_size=cfg.beam_size,
+                           limit=args.limit, num_threads=cfg.num_threads, batch_size=cfg.batch_size,
+                           translator=Translator.load(args.model, cfg))
     except ModelLoadError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1

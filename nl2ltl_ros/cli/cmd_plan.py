@@ -10,33 +10,32 @@ HELP = "plan a dynamically feasible quadrotor trajectory for an LTL formula (MIL
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--world", default=None, help="world name (config/worlds/NAME.yaml) or YAML path")
+    # The flags are PlannerConfig's fields (help and range from their metadata).  Importing it
+    # loads nl2ltl_ros.planning's __init__, which needs numpy but not casadi (loaded on first plan).
+    from ..config_meta import add_arguments as add_config_arguments
+    from ..planning.config import PlannerConfig
+
     p.add_argument("--formula", required=True, help='infix LTL, e.g. "F ( blue_room & F ( green_room ) )"')
-    p.add_argument("--config", default=None, help="planner params YAML (default: config/planner.yaml)")
-    p.add_argument("--horizon", type=int, default=None, help="number of steps T")
-    p.add_argument("--dt", type=float, default=None, help="step length in seconds")
-    p.add_argument("--start", default=None, help="start position x,y,z (default: the world's)")
-    p.add_argument("--solver", default=None, help="highs (default), cbc or gurobi")
-    p.add_argument("--time-limit", type=float, default=None, help="seconds for the whole call")
-    p.add_argument("--coarse-factor", type=int, default=None,
-                   help="coarse-to-fine: schedule from a T/N-step plan first (default 4; 0: the full MILP only)")
+    p.add_argument("--config", default=None, help="planner params YAML (default: config/planner.yaml); "
+                                                  "the flags below override it")
     p.add_argument("--json", action="store_true", help="print the full result as JSON")
     p.add_argument("--rrd", default=None, metavar="FILE", help="also write a rerun recording")
+    g = p.add_argument_group("planner settings (PlannerConfig; default: the --config file's value)")
+    add_config_arguments(g, PlannerConfig)
 
 
 def _config(args):
-    from ..planning import PlannerConfig
+    from ..config_meta import args_changes
+    from ..planning.config import PlannerConfig
     from ..resources import config_dir
 
+    changes = args_changes(args, PlannerConfig)  # range problems first, in the metadata's words
     path = args.config
     if path is None:
         default = config_dir() / "planner.yaml"
         cfg = PlannerConfig.from_yaml(default) if default.exists() else PlannerConfig()
     else:
         cfg = PlannerConfig.from_yaml(path)
-    changes = {k: v for k, v in (("world", args.world), ("horizon", args.horizon), ("dt", args.dt),
-                                 ("solver", args.solver), ("time_limit", args.time_limit),
-                                 ("coarse_factor", args.coarse_factor)) if v is not None}
     return cfg.replace(**changes) if changes else cfg
 
 
@@ -44,15 +43,12 @@ def run(args) -> int:
     from ..planning import Planner
 
     try:
-        cfg = _config(args)
-        start = [float(v) for v in args.start.split(",")] if args.start else None
-        if start is not None and len(start) != 3:
-            raise ValueError("--start takes three numbers x,y,z")
+        cfg = _config(args)  # --start lands in cfg.start: 3 (position) or 12 (state) numbers
         planner = Planner(cfg)
     except (ValueError, FileNotFoundError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
-    result = planner.plan(args.formula, start=start)
+    result = planner.plan(args.formula)
     if args.json:
         print(json.dumps(result.to_dict()))
     else:
