@@ -14,12 +14,23 @@ _SURROGATE = re.compile("[\ud800-\udfff]")
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("text", help="the English command")
     p.add_argument("--id", default=None, help="request id (default: a fresh uuid)")
+    p.add_argument("--start", type=_numbers, default=None, metavar="X,Y,Z",
+                   help="plan from here: x,y,z (at rest) or the 12 state numbers, comma-separated "
+                        "(default: odometry, else the configured start)")
     p.add_argument("--timeout", type=float, default=60.0, help="seconds to wait for the answers (default 60)")
     p.add_argument("--no-plan", action="store_true", help="wait for the formula only")
     p.add_argument("--json", action="store_true", help="print the raw JSON payloads")
     p.add_argument("--namespace", default=None, metavar="NS", help="the nodes' namespace (bringup --namespace)")
     p.add_argument("--ros-args", dest="ros_args", nargs=argparse.REMAINDER, default=[],
                    help="everything after it goes to the client node as ROS arguments")
+
+
+def _numbers(text: str) -> list[float]:
+    """``6,4,1`` -> [6.0, 4.0, 1.0] (the planner checks the length and the map bounds)."""
+    try:
+        return [float(v) for v in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not comma-separated numbers: {text!r}") from None
 
 
 def _bad_text(name: str, text: str) -> str | None:
@@ -68,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
     from ..ros.commands import send
 
     a, err = send(args.text, ident=args.id, timeout=args.timeout, plan=not args.no_plan,
-                  namespace=args.namespace, ros_args=args.ros_args)
+                  namespace=args.namespace, ros_args=args.ros_args, start=args.start)
     if err:
         print(f"error: {err}", file=sys.stderr)
         return 1

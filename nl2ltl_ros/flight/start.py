@@ -51,6 +51,23 @@ def _state(values: Sequence[float]) -> np.ndarray:
     return np.concatenate([s, np.zeros(9)]) if s.shape == (3,) else s
 
 
+def requested_start_problem(values: Sequence[float], world) -> str:
+    """Why a start sent with the request cannot be used (empty when it can): it must be 3 numbers
+    (a position, at rest) or 12 (the state), finite, with the position inside the map."""
+    try:
+        x = np.asarray(values, float).reshape(-1)
+    except (TypeError, ValueError):
+        return "start is not a list of numbers"
+    if x.shape not in ((3,), (12,)):
+        return f"start has {x.size} numbers: give 3 (position) or 12 (state)"
+    if not np.all(np.isfinite(x)):
+        return "start holds NaN or infinite values"
+    if not world.in_bounds(x[:3]):
+        return (f"start position {np.round(x[:3], 3).tolist()} is outside the map bounds "
+                f"{world.lower.tolist()}..{world.upper.tolist()}")
+    return ""
+
+
 def choose_start(*, odom: Optional[OdomSample], now: float, timeout: float, world,
                  configured: Sequence[float] = (), requested: Optional[Sequence[float]] = None) -> StartChoice:
     """The start state of the next plan and where it came from (see the module docstring)."""

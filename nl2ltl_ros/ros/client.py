@@ -77,10 +77,14 @@ class CommandClient(Node):
             time.sleep(0.05)
         return False
 
-    def send(self, text: str, ident: Optional[str] = None) -> str:
-        """Publish ``text`` under ``ident`` (default: a fresh uuid id, never reused across processes)."""
+    def send(self, text: str, ident: Optional[str] = None, start=None) -> str:
+        """Publish ``text`` under ``ident`` (default: a fresh uuid id, never reused across processes);
+        ``start``: the plan's start, [x, y, z] or the 12-number state (the planner checks it)."""
         ident = ident or m.new_id("client")
-        data = json.dumps({"id": ident, "command": text})
+        payload = {"id": ident, "command": text}
+        if start is not None:
+            payload["start"] = [float(v) for v in start]
+        data = json.dumps(payload)
         with self._cv:
             self.answers[ident] = Answer(ident, sent_at=time.monotonic())
             self._sent[ident] = data

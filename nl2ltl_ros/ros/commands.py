@@ -96,8 +96,9 @@ def _bringup_processes(translator_params, planner_params, model_dir, ns, ros_arg
 
 
 def send(text: str, *, ident: Optional[str], timeout: float, plan: bool, namespace: Optional[str],
-         ros_args: Sequence[str]):
-    """Publish one command, wait for its answers; ``(answer, error message or None)``."""
+         ros_args: Sequence[str], start: Optional[Sequence[float]] = None):
+    """Publish one command (with the plan's ``start`` when given), wait for its answers;
+    ``(answer, error message or None)``."""
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
 
@@ -123,7 +124,7 @@ def send(text: str, *, ident: Optional[str], timeout: float, plan: bool, namespa
             where = f" in namespace {namespace}" if namespace else ""
             return None, (f"no translator_node (and planner_node) found{where}; start them with "
                           "`nl2ltl-ros bringup`")
-        ident = client.send(text, ident)
+        ident = client.send(text, ident, start=start)
         return client.wait(ident, timeout, plan=plan, resend_every=5.0), None
     finally:
         ex.shutdown(timeout_sec=2.0)

@@ -53,10 +53,16 @@ def validate(payload: Any, name: str) -> None:
 class Command:
     id: str
     text: str
+    start: Optional[tuple] = None  # the plan's start sent with the command, checked by the planner
+
+    @property
+    def replay_key(self) -> str:
+        """What a resend must repeat to be the same request: the text, and the start when given."""
+        return self.text if self.start is None else f"{self.text}\x00start={list(self.start)}"
 
 
 def parse_command(data: str, *, max_chars: int = 2000) -> Command:
-    """Plain text, or JSON ``{"id", "command"}`` (text starting with ``{``, after a BOM)."""
+    """Plain text, or JSON ``{"id", "command"[, "start"]}`` (text starting with ``{``, after a BOM)."""
     stripped = strip_bom(data)
     if len(stripped) > 6 * max_chars + 1000:  # refused before parsing: JSON escapes take <= 6 chars each
         raise PayloadError(f"command message too long: {len(stripped)} characters (limit {max_chars})",
@@ -65,16 +71,19 @@ def parse_command(data: str, *, max_chars: int = 2000) -> Command:
         payload = load_json(stripped, "command")
         validate(payload, "command")
         ident, text = payload["id"], payload["command"].strip()
+        start = tuple(payload["start"]) if "start" in payload else None
+        if start is not None and not all(math.isfinite(v) for v in start):  # 1e400 reads as inf
+            raise PayloadError("start holds NaN or infinite values", ident, payload["command"])
     else:
         if _SURROGATE.search(stripped):
             raise PayloadError("command holds a lone UTF-16 surrogate (half a character): not valid Unicode",
                                text=stripped)
-        ident, text = new_id(), stripped
+        ident, text, start = new_id(), stripped, None
     if not text:
         raise PayloadError("empty command", ident, data)
     if len(text) > max_chars:
         raise PayloadError(f"command too long: {len(text)} characters (limit {max_chars})", ident, text)
-    return Command(ident, text)
+    return Command(ident, text, start)
 
 
 # --- translation (topic ltl) ------------------------------------------------------------------
@@ -150,6 +159,11 @@ class LtlRequest:
     status: str = "ok"
     error: Optional[str] = None
     confidence: Optional[float] = None
+    start: Optional[tuple] = None  # from the command; the planner checks it (flight.start)
+
+    @property
+    def replay_key(self) -> str:
+        return self.ltl if self.start is None else f"{self.ltl}\x00start={list(self.start)}"
 
 
 def parse_ltl(data: str, *, max_chars: int = 5000) -> LtlRequest:
@@ -164,8 +178,9 @@ def parse_ltl(data: str, *, max_chars: int = 5000) -> LtlRequest:
         return LtlRequest(new_id("ltl"), stripped)
     payload = load_json(stripped, "translation")
     validate(payload, "translation")
+    start = tuple(payload["start"]) if "start" in payload else None
     return LtlRequest(payload["id"], payload["ltl"], payload["command"], payload["status"], payload["error"],
-                      payload["confidence"])
+                      payload["confidence"], start)
 
 
 # --- plan_status --------------------------------------------------------------------------------

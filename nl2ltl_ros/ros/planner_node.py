@@ -8,7 +8,8 @@ t0 + k·dt, orientation from the attitude state), ``plan_status`` (std_msgs/Stri
 JSON per ``msg_schemas/plan_status.schema.json``, sent after its Path, which it
 names by ``path_stamp``) and ``regions`` (visualization_msgs/MarkerArray).
 Subscribes ``odom`` too (nav_msgs/Odometry): a fresh, valid state is the next plan's start
-(``odom_timeout``), and ``plan_status`` says which start was used and why (``flight/start.py``).
+(``odom_timeout``), unless the translation carries a ``start`` (it wins; an invalid one is
+answered with an error), and ``plan_status`` says which start was used and why (``flight/start.py``).
 Unreadable input, translations that are not ``ok`` and formulas over the size
 bounds are answered at once (``io`` group); formulas queue for the MILP
 (``work`` group).  A translation already planned (same id and formula, e.g. a
@@ -130,7 +131,11 @@ class PlannerNode(QueuedWorkerNode):
             self._answer(m.plan_error_payload(req.id, f"nothing to plan: {self._why_not(req)}",
                                               ltl=req.ltl, command=req.command))
             return
-        verdict, stored = self.replay.claim(req.id, req.ltl)
+        problem = self._start_problem(req)
+        if problem:
+            self._answer(m.plan_error_payload(req.id, f"invalid start: {problem}", ltl=req.ltl, command=req.command))
+            return
+        verdict, stored = self.replay.claim(req.id, req.replay_key)
         if verdict == REPLAY:
             self.counts["replayed"] += 1
             self._answer(stored)
@@ -144,13 +149,19 @@ class PlannerNode(QueuedWorkerNode):
         try:
             job = PlanJob(req, read_formula(req.ltl, self.settings.max_formula_nodes), t0)
         except m.PayloadError as e:
-            self.replay.finish(req.id, req.ltl, None)
+            self.replay.finish(req.id, req.replay_key, None)
             self._answer(m.plan_error_payload(req.id, e.reason, ltl=req.ltl, command=req.command))
             return
         if verdict == NEW and not self.enqueue(job):
-            self.replay.finish(req.id, req.ltl, None)
+            self.replay.finish(req.id, req.replay_key, None)
             self._answer(m.plan_error_payload(req.id, f"planner busy: {self.settings.queue_size} formulas queued",
                                               ltl=req.ltl, command=req.command))
+
+    def _start_problem(self, req: m.LtlRequest) -> str:
+        """Why the start sent with the request cannot be used (empty if none was sent or it can)."""
+        from ..flight.start import requested_start_problem
+
+        return "" if req.start is None else requested_start_problem(req.start, self.world)
 
     @staticmethod
     def _why_not(req: m.LtlRequest) -> str:
@@ -165,7 +176,7 @@ class PlannerNode(QueuedWorkerNode):
     # --- work group -------------------------------------------------------------------------------
     def work(self, job: PlanJob) -> None:
         req = job.req
-        start = self._start()
+        start = self._start(req.start)
         result = self.planner.plan(job.formula, start=start.state)
         stamp = None
         if result.ok:
@@ -180,15 +191,17 @@ class PlannerNode(QueuedWorkerNode):
         if self.live is not None and result.ok:
             self.live.log_plan(payload, result.states, stamp)
         self._answer(payload)
-        self.replay.finish(req.id, req.ltl, payload)
+        self.replay.finish(req.id, req.replay_key, payload)
 
-    def _start(self):
-        """Fresh, valid odometry, else the configured start, with the reason (flight.start)."""
+    def _start(self, requested=None):
+        """The request's start (checked in on_text), else fresh, valid odometry, else the configured
+        start, with the reason (flight.start)."""
         from ..flight.start import choose_start
 
         config = getattr(self.planner, "config", None)
         return choose_start(odom=self.odom.latest, now=self.odom.now(), timeout=self.settings.odom_timeout,
-                            world=self.world, configured=getattr(config, "start", None) or ())
+                            world=self.world, configured=getattr(config, "start", None) or (),
+                            requested=requested)
 
     def destroy_node(self) -> None:
         if getattr(self, "live", None) is not None:
@@ -196,7 +209,7 @@ class PlannerNode(QueuedWorkerNode):
         super().destroy_node()
 
     def work_failed(self, job: PlanJob, exc: BaseException) -> None:
-        self.replay.finish(job.req.id, job.req.ltl, None)
+        self.replay.finish(job.req.id, job.req.replay_key, None)
         self._answer(m.plan_error_payload(job.req.id, f"planning failed: {exc}", ltl=job.req.ltl,
                                           command=job.req.command))
 

@@ -1,6 +1,6 @@
 """translator_node: English commands (``command``) → LTL formulas (``ltl``).
 
-Subscribes ``command`` (std_msgs/String: plain text or JSON ``{"id", "command"}``,
+Subscribes ``command`` (std_msgs/String: plain text or JSON ``{"id", "command"[, "start"]}``,
 ``msg_schemas/command.schema.json``; reliable, volatile), publishes ``ltl``
 (std_msgs/String, JSON per ``msg_schemas/translation.schema.json``, latched).
 Bad input (empty, too long, not UTF-8, lone surrogates, malformed or deep JSON,
@@ -103,7 +103,7 @@ class TranslatorNode(QueuedWorkerNode):
     # --- io group ---------------------------------------------------------------------------------
     def on_text(self, text: str) -> None:
         cmd = m.parse_command(text, max_chars=self.settings.max_command_chars)
-        verdict, stored = self.replay.claim(cmd.id, cmd.text)
+        verdict, stored = self.replay.claim(cmd.id, cmd.replay_key)
         if verdict == REPLAY:
             self.counts["replayed"] += 1
             self._publish(stored)
@@ -112,7 +112,7 @@ class TranslatorNode(QueuedWorkerNode):
         elif verdict == CONFLICT:
             self.reject(cmd.id, cmd.text, "id reused with a different command")
         elif verdict == NEW and not self.enqueue(cmd):
-            self.replay.finish(cmd.id, cmd.text, None)
+            self.replay.finish(cmd.id, cmd.replay_key, None)
             self.reject(cmd.id, cmd.text, f"translator busy: {self.settings.queue_size} commands queued")
 
     def reject(self, ident: str, text: str, reason: str) -> None:
@@ -126,14 +126,16 @@ class TranslatorNode(QueuedWorkerNode):
         payload = m.translation_payload(cmd.id, cmd.text, self.translator.translate(cmd.text))
         if not payload["latency_ms"]:
             payload["latency_ms"] = (time.perf_counter() - t0) * 1e3
+        if cmd.start is not None:  # carried to the planner, which checks it
+            payload["start"] = list(cmd.start)
         m.validate(payload, "translation")
         self.counts[payload["status"]] += 1
         self._publish(payload)
         # errors are not remembered: a resend tries again
-        self.replay.finish(cmd.id, cmd.text, payload if payload["status"] != "error" else None)
+        self.replay.finish(cmd.id, cmd.replay_key, payload if payload["status"] != "error" else None)
 
     def work_failed(self, cmd: m.Command, exc: BaseException) -> None:
-        self.replay.finish(cmd.id, cmd.text, None)
+        self.replay.finish(cmd.id, cmd.replay_key, None)
         self.counts["error"] += 1
         self._publish(m.translation_error_payload(cmd.id, cmd.text, f"translation failed: {exc}", self.model_name))
 

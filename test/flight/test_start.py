@@ -55,3 +55,14 @@ def test_unstamped_odometry_is_aged_by_its_arrival():
     o = OdomSample(np.r_[2.0, 3.0, 1.5, np.zeros(9)], 0.0, 100.0)
     assert _choose(o, now=100.5).source is StartSource.ODOM
     assert _choose(o, now=102.0).source is StartSource.CONFIG
+
+
+@pytest.mark.parametrize("values, why", [
+    ([6, 4, 1], ""), ([6, 4, 1] + [0.1] * 9, ""), ([1, 2], "2 numbers: give 3 (position) or 12"),
+    ([6, np.nan, 1], "NaN or infinite"), ([6, 4, -1], "outside the map bounds"), (["a", 1, 2], "not a list"),
+])
+def test_a_requested_start_is_checked_before_it_wins(values, why):
+    from nl2ltl_ros.flight.start import requested_start_problem
+
+    problem = requested_start_problem(values, WORLD)
+    assert (why in problem and problem != "") if why else problem == ""
