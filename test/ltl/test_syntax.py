@@ -106,3 +106,12 @@ def test_formulas_are_immutable_hashable_values():
     assert f1 == f2 and hash(f1) == hash(f2) and len({f1, f2}) == 1
     with pytest.raises(Exception):
         f1.operand = a  # type: ignore[misc]
+
+
+def test_pointer_of_a_long_formula_is_a_window_with_the_caret_under_the_error():
+    text = "F ( " * 120 + "blue_room" + " )" * 120 + " )"  # one ")" too many, at the very end
+    with pytest.raises(LTLSyntaxError) as err:
+        parse_infix(text)
+    line, caret = err.value.pointer().split("\n")
+    assert len(line) <= 102 and line.startswith("…")
+    assert line[caret.index("^")] == text[err.value.position]
