@@ -50,8 +50,16 @@ def test_the_next_command_is_planned_from_where_the_drone_is(flight):
     s, watcher = flight
     a1, v1 = _fly(s, watcher, "go to the red room")
     assert v1["verdict"] == "satisfied"
-    time.sleep(a1.status["horizon"] * a1.status["dt"] * 0 + 0.5)  # the drone now holds in the red room
-    here = watcher.odom_state.copy()
+    # "satisfied" comes as soon as the red room is reached; wait until the flight ends and the
+    # drone holds still (two odometry samples 0.3 s apart agree), then remember where it is
+    here, deadline = watcher.odom_state.copy(), time.monotonic() + a1.status["horizon"] * a1.status["dt"] + 10
+    while time.monotonic() < deadline:
+        time.sleep(0.3)
+        now = watcher.odom_state.copy()
+        if np.allclose(now, here, atol=1e-9):
+            break
+        here = now
+    assert np.allclose(watcher.odom_state, here, atol=1e-9), "the drone never came to rest"
     a2, v2 = _fly(s, watcher, "visit the blue room")
     assert a2.status["start_source"] == "odom", a2.status
     assert np.allclose(a2.status["start"][:3], here[:3], atol=1e-6)
