@@ -62,31 +62,11 @@ def _no_constants(name: str):
     raise ValueError(f"{name} is not valid JSON")
 
 
-def _json_depth_exceeds(text: str, limit: int) -> bool:
-    """Bracket nesting of a JSON text beyond ``limit`` (strings skipped); linear, no recursion."""
+def _structure(text: str):
+    """``(offset, char, depth)`` for each bracket outside strings and each string's opening quote,
+    ``depth`` being the nesting once ``char`` is read: one linear pass, no recursion, that both
+    the depth limit and the top-level id search read."""
     depth, in_str, esc = 0, False, False
-    for c in text:
-        if in_str:
-            if esc:
-                esc = False
-            elif c == "\\":
-                esc = True
-            elif c == '"':
-                in_str = False
-        elif c == '"':
-            in_str = True
-        elif c in "[{":
-            depth += 1
-            if depth > limit:
-                return True
-        elif c in "]}":
-            depth -= 1
-    return False
-
-
-def _top_level_positions(text: str) -> set:
-    """Offsets of the characters that sit at nesting depth 1, outside strings (one linear pass)."""
-    out, depth, in_str, esc = set(), 0, False, False
     for i, c in enumerate(text):
         if in_str:
             if esc:
@@ -97,13 +77,23 @@ def _top_level_positions(text: str) -> set:
                 in_str = False
         elif c == '"':
             in_str = True
-            if depth == 1:
-                out.add(i)
+            yield i, c, depth
         elif c in "[{":
             depth += 1
+            yield i, c, depth
         elif c in "]}":
             depth -= 1
-    return out
+            yield i, c, depth
+
+
+def _json_depth_exceeds(text: str, limit: int) -> bool:
+    """Bracket nesting of a JSON text beyond ``limit`` (strings skipped); stops at the first excess."""
+    return any(c in "[{" and depth > limit for _, c, depth in _structure(text))
+
+
+def _top_level_positions(text: str) -> set:
+    """Offsets of the strings (their opening quotes) that sit at nesting depth 1."""
+    return {i for i, c, depth in _structure(text) if c == '"' and depth == 1}
 
 
 def _id_from_text(text: str) -> Optional[str]:
