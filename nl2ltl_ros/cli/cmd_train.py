@@ -40,8 +40,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..domain import DomainError
-    from ..translation import ModelLoadError, TrainConfig, train
+    from ..translation import TrainConfig, train
 
     if args.lifted:
         from .lifted_train import run_lifted
@@ -58,8 +57,21 @@ def run(args: argparse.Namespace) -> int:
         cfg.epochs = args.epochs
     if args.lr is not None:
         cfg.learning_rate = args.lr
+    return train_and_report(lambda: train(cfg), lambda res: {"epochs": round(res.epochs, 2),
+                                                              "final_loss": res.final_loss})
+
+
+def train_and_report(start, extra=lambda res: {}) -> int:
+    """Run ``start()`` (a training) and print its summary as JSON; the exit code of the CLI.
+
+    Bad data or settings (ValueError, DomainError) exit 2 and a model that cannot be loaded exits
+    1, each with one ``error:`` line.  ``extra(res)`` adds fields to the summary.
+    """
+    from ..domain import DomainError
+    from ..translation import ModelLoadError
+
     try:
-        res = train(cfg)
+        res = start()
     except (ValueError, DomainError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
@@ -67,8 +79,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"error: {e}", file=sys.stderr)
         return 1
     v = res.manifest.training.get("validation") or {}
-    print(json.dumps({"status": res.status.value, "model_dir": str(res.model_dir), "steps": res.steps,
+    print(json.dumps({"status": res.status.value, "model_dir": str(res.model_dir), **extra(res), "steps": res.steps,
                       "best_step": res.manifest.training.get("best_step"), "validation_exact": v.get("best_exact"),
-                      "epochs": round(res.epochs, 2), "seconds": round(res.seconds, 1),
-                      "final_loss": res.final_loss, "examples": res.examples}, indent=2))
+                      "seconds": round(res.seconds, 1), "examples": res.examples}, indent=2))
     return 0

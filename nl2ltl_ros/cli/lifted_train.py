@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 
 #: default step ceiling and wall-clock cap of a lifted training (the held-out benchmark's settings):
@@ -13,9 +12,8 @@ LIFTED_MAX_MINUTES = 9.5
 
 
 def run_lifted(args: argparse.Namespace) -> int:
-    from ..domain import DomainError
-    from ..translation import ModelLoadError
     from ..translation.lifted_model import train_lifted
+    from .cmd_train import train_and_report
 
     if not args.domains:
         print("error: --lifted needs --domains D [D ...] (the source domains of the lifted corpus)", file=sys.stderr)
@@ -32,17 +30,5 @@ def run_lifted(args: argparse.Namespace) -> int:
         options["max_steps"] = args.max_steps or LIFTED_MAX_STEPS
     if args.lr is not None:
         options["learning_rate"] = args.lr
-    try:
-        res = train_lifted(args.domains, args.out, seed=args.seed, **options)
-    except (ValueError, DomainError) as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
-    except ModelLoadError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 1
-    v = res.manifest.training.get("validation") or {}
-    print(json.dumps({"status": res.status.value, "model_dir": str(res.model_dir), "lifted": True,
-                      "sources": list(args.domains), "steps": res.steps,
-                      "best_step": res.manifest.training.get("best_step"), "validation_exact": v.get("best_exact"),
-                      "seconds": round(res.seconds, 1), "examples": res.examples}, indent=2))
-    return 0
+    return train_and_report(lambda: train_lifted(args.domains, args.out, seed=args.seed, **options),
+                            lambda res: {"lifted": True, "sources": list(args.domains)})
