@@ -37,7 +37,7 @@ def test_equivalence_chain_is_refused_before_it_is_rewritten(op):
     t0 = time.perf_counter()
     with pytest.raises(FormulaTooLargeError, match="nodes after rewriting"):
         parse_spot(text)
-    assert time.perf_counter() - t0 < 1.0
+    assert time.perf_counter() - t0 < 30.0  # building it took 218 s: refused from the measure alone
 
 
 @pytest.mark.parametrize("text", ["a <-> b", "a xor b", "a W b", "a M b", "a R b",

@@ -104,11 +104,10 @@ def test_node_stays_responsive_while_planning(session_factory):
     s = session_factory(planner=FakePlanner(delay=3.0))
     slow = s.client.send("visit the blue room")
     time.sleep(0.3)  # the planner is now busy in its work group
-    t0 = time.monotonic()
     s.client.send_raw('{"id": "bad-1", "command": ""}')
-    a = s.client.wait("bad-1", 2.0)
+    a = s.client.wait("bad-1", 2.5)
     assert a.status and a.status["status"] == "error", "error answer must not wait for the MILP"
-    assert time.monotonic() - t0 < 1.5
+    assert not s.client.answers[slow].status, "the error was answered while the slow plan was still running"
     assert s.client.wait(slow, 10).status["status"] == "optimal"
 
 

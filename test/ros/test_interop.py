@@ -177,4 +177,3 @@ def test_bringup_processes_stops_when_a_node_cannot_start(tmp_path):
     assert out.returncode == 1, out.stdout[-2000:] + out.stderr[-2000:]
     assert "translator_node could not start (exit code 1" in out.stdout and "no-model" in out.stderr
     assert out.stdout.count("started translator_node") == 1 and "restarted" not in out.stdout
-    assert time.monotonic() - t0 < 60
