@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass, field
+from functools import lru_cache
+from typing import Sequence
 
 from ..domain import Domain
 from ..ltl.ast import Atom, Formula, atoms, substitute
@@ -50,3 +52,21 @@ def allowed_lifted(domain: Domain, k: int) -> AllowedLifted:
     if not out:
         return AllowedLifted(lifted_domain(k).formulas, {}, from_domain=False)
     return AllowedLifted(tuple(out), out)
+
+
+@lru_cache(maxsize=65536)
+def _implies(g: Formula, f: Formula) -> bool:
+    from ..ltl.spot_bridge import to_spot
+
+    import spot
+
+    return bool(spot.contains(to_spot(f), to_spot(g)))  # every trace of g is one of f
+
+
+def refinements(f: Formula, allowed: Sequence[Formula]) -> list[Formula]:
+    """The allowed formulas that say what ``f`` says: the equivalent ones first, then the
+    ones that imply it (satisfying them satisfies ``f``), each group in ``allowed``'s order.
+    A domain that writes "go to a without b" as ``F a & G !b`` refines the library's
+    ``F(a & !b)``; ``F(a & F b)`` does not."""
+    implied = [g for g in allowed if _implies(g, f)]
+    return [g for g in implied if _implies(f, g)] + [g for g in implied if not _implies(f, g)]

@@ -20,13 +20,14 @@ from __future__ import annotations
 import itertools
 import json
 import threading
+from dataclasses import replace
 from pathlib import Path
 from typing import Optional, Sequence, Union
 
 from ..domain import Domain, load_domain
 from ..lifted.corpus import synthesize_lifted
 from ..lifted.grounding import GroundingError, LiftedCommand, ground, lift, lift_with_readings
-from ..lifted.domain_patterns import allowed_lifted
+from ..lifted.domain_patterns import allowed_lifted, refinements
 from ..lifted.patterns import LIFTED_DOMAIN, MAX_REFERENCES, PLACEHOLDERS, lifted_domain
 from ..ltl.spot_bridge import to_spot_string
 from .config import TrainConfig, TranslatorConfig
@@ -78,16 +79,18 @@ class LiftedTranslator:
         self.name = inner.name
         self.syntax = "raw"  # answers are printed in the target domain's own syntax
         self.embedder = embedder
-        self._constraints, self._implicit = {}, {}
+        self._constraints, self._implicit, self._library, self._allowed = {}, {}, {}, {}
         for k in range(1, MAX_REFERENCES + 1):
+            self._library[k] = make_constraint(self.config.decoding, lifted_domain(k), inner.syntax, inner.codec)
             allowed = allowed_lifted(domain, k) if domain_structures else None
-            if allowed is not None and DecodingMode(self.config.decoding) is DecodingMode.TRIE:
+            if allowed is not None and allowed.from_domain and DecodingMode(self.config.decoding) is DecodingMode.TRIE:
                 lifted_dom = lifted_domain()
                 self._constraints[k] = TokenConstraint(
                     formula_trie(lifted_dom.print(f, inner.syntax) for f in allowed.formulas), inner.codec)
                 self._implicit[k] = allowed.implicit
+                self._allowed[k] = allowed.formulas
             else:
-                self._constraints[k] = make_constraint(self.config.decoding, lifted_domain(k), inner.syntax, inner.codec)
+                self._constraints[k] = self._library[k]
         self._lock = threading.Lock()
 
     @classmethod
@@ -135,12 +138,37 @@ class LiftedTranslator:
         for i, (cmd, _) in lifted.items():
             by_k.setdefault(cmd.references, []).append(i)
         for k, idx in sorted(by_k.items()):
+            lifted_texts = [lifted[i][0].text for i in idx]
             with self._lock:  # the constraint is the one piece of state that differs by k
                 self.inner.constraint = self._constraints[k]
-                inner_results = self.inner.translate_batch([lifted[i][0].text for i in idx], batch_size)
+                inner_results = self.inner.translate_batch(lifted_texts, batch_size)
+                if k in self._allowed:  # the model's own reading, then the domain's formula that says it
+                    self.inner.constraint = self._library[k]
+                    free = self.inner.translate_batch(lifted_texts, batch_size)
+                    inner_results = [self._project(r, f, self._allowed[k]) for r, f in zip(inner_results, free)]
             for i, r in zip(idx, inner_results):
                 results[i] = self._ground(texts[i] if isinstance(texts[i], str) else r.natural, r, *lifted[i])
         return results  # type: ignore[return-value]
+
+    @staticmethod
+    def _project(constrained: TranslationResult, free: TranslationResult, allowed) -> TranslationResult:
+        """The domain-constrained answer, led by the domain formula that refines the model's
+        unconstrained best reading (equivalent, else implying it; see
+        :func:`~nl2ltl_ros.lifted.domain_patterns.refinements`).  The trie alone makes the
+        model spell the domain's convention token by token and can pick a formula that
+        means something else; unconstrained, it says what it read."""
+        best = next((c for c in free.candidates if c.formula is not None), None)
+        if best is None or constrained.formula is None:
+            return constrained
+        refs = refinements(best.formula, allowed)
+        if not refs:
+            return constrained
+        ranked = {c.formula: c for c in constrained.candidates if c.formula is not None}
+        pick = next((g for g in ranked if g in refs), refs[0])
+        lead = ranked.get(pick) or Candidate(lifted_domain().print(pick, "raw"), None, best.score,
+                                             best.probability, pick)
+        rest = [c for c in constrained.candidates if c.formula != pick]
+        return replace(constrained, formula=pick, candidates=[lead, *rest])
 
     def _lift(self, text: str) -> tuple[LiftedCommand, list[list[str]]]:
         """The lifted command, with every ambiguous/unknown mention given a placeholder too,
