@@ -11,7 +11,7 @@ import pytest
 
 def cli(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "nl2ltl_ros.cli", *args],
-                          capture_output=True, text=True, timeout=120)
+                          capture_output=True, text=True, timeout=240)
 
 
 def test_ltl_cleanup_prefix_to_canonical():

@@ -85,5 +85,5 @@ def test_building_the_parser_imports_no_heavy_module():
             "from nl2ltl_ros.cli import build_parser\n"
             "build_parser().parse_args(['plan', '--formula', 'F ( a )', '--horizon', '10'])\n"
             "print('ok')\n")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=180)
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]

@@ -30,10 +30,10 @@ from std_msgs.msg import String
 
 from ..flight import MonitorConfig, TraceMonitor, parse_formula
 from . import messages as m
+from .flight_node import FlightNode
 from .odom import OdomError, odom_reader_qos, odometry_to_state
-from .params import declare_config
 from .qos import latched_qos, result_reader_qos
-from .sim_node import SimNode, guarded
+from .sim_node import SimNode
 from .spin import run_node
 
 PLANNED = ("optimal", "feasible")
@@ -46,26 +46,19 @@ def monitor_payload(active: dict, mon: TraceMonitor) -> dict:
             "plan_end": mon.end_time, "command": active.get("command", "")}
 
 
-class MonitorNode(Node):
-    """``MonitorNode(*, context=None, parameter_overrides=None, cli_args=None)``."""
+class MonitorNode(FlightNode):
+    """``MonitorNode(*, node_name="monitor_node", namespace=None, context=None, parameter_overrides=None,
+    cli_args=None)``."""
 
-    def __init__(self, *, node_name: str = "monitor_node", namespace: Optional[str] = None, context=None,
-                 parameter_overrides=None, cli_args=None) -> None:
-        super().__init__(node_name, namespace=namespace, context=context, cli_args=cli_args,
-                         parameter_overrides=parameter_overrides or [])
-        self.settings: MonitorConfig = declare_config(self, MonitorConfig)
-        from ..planning import load_world
+    config_class = MonitorConfig
 
-        self.world = load_world(self.settings.world)
+    def __init__(self, *, node_name: str = "monitor_node", **node_args) -> None:
+        super().__init__(node_name, **node_args)
+        self.settings: MonitorConfig
         self._history: collections.deque = collections.deque()  # (stamp, state)
         self._active: Optional[dict] = None
         self._monitor: Optional[TraceMonitor] = None
         self.published: list[dict] = []
-        self.live = None
-        if self.settings.rerun != "off":
-            from ..viz import open_live
-
-            self.live = open_live(self.settings.rerun)
         group = MutuallyExclusiveCallbackGroup()  # one at a time: no locks around the trace
         self._pub = self.create_publisher(String, "monitor", latched_qos())
         self.create_subscription(String, "plan_status", self._on_status, result_reader_qos(), callback_group=group)
@@ -73,10 +66,10 @@ class MonitorNode(Node):
         self.get_logger().info(f"monitoring plans in world {self.world.name} on 'odom'; verdicts on 'monitor'")
 
     def _on_status(self, msg: String) -> None:
-        guarded(self, self._status, msg)
+        self.guarded(self._status, msg)
 
     def _on_odom(self, msg: Odometry) -> None:
-        guarded(self, self._odom, msg)
+        self.guarded(self._odom, msg)
 
     def _status(self, msg: String) -> None:
         try:
@@ -132,12 +125,6 @@ class MonitorNode(Node):
             else:
                 self.get_logger().warning(text)
             self._monitor = None  # judged; keep the verdict, stop watching
-
-    def destroy_node(self) -> None:
-        if self.live is not None:
-            self.live.close()
-            self.live = None
-        super().destroy_node()
 
 
 class MonitorWatcher(Node):

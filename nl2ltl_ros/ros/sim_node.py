@@ -14,29 +14,18 @@ Parameters: :class:`nl2ltl_ros.flight.SimConfig` (rate, world, start, frame ids,
 from __future__ import annotations
 
 import sys
-from typing import Optional
 
 import numpy as np
 from nav_msgs.msg import Odometry, Path
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
-from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from ..flight import SimConfig, SimDrone, TrajectoryError
 from ..flight.frames import rpy_from_quaternion
-from . import messages as m
 from .convert import from_time
+from .flight_node import FlightNode
 from .odom import odom_qos, state_to_odometry
-from .params import declare_config
 from .spin import run_node
-
-
-def guarded(node: Node, callback, *args) -> None:
-    """Run a callback; an exception is logged, never raised into the executor (it would stop it)."""
-    try:
-        callback(*args)
-    except Exception as e:  # noqa: BLE001
-        node.get_logger().error(m.safe_log(f"unexpected error in {callback.__name__}: {e!r}", 2000))
 
 
 def path_knots(path: Path) -> tuple[np.ndarray, np.ndarray]:
@@ -59,25 +48,17 @@ def plan_reader_qos() -> QoSProfile:
                       durability=DurabilityPolicy.VOLATILE)
 
 
-class SimNode(Node):
-    """``SimNode(*, context=None, parameter_overrides=None, cli_args=None)``."""
+class SimNode(FlightNode):
+    """``SimNode(*, node_name="sim_node", namespace=None, context=None, parameter_overrides=None, cli_args=None)``."""
 
-    def __init__(self, *, node_name: str = "sim_node", namespace: Optional[str] = None, context=None,
-                 parameter_overrides=None, cli_args=None) -> None:
-        super().__init__(node_name, namespace=namespace, context=context, cli_args=cli_args,
-                         parameter_overrides=parameter_overrides or [])
-        self.settings: SimConfig = declare_config(self, SimConfig)
-        from ..planning import load_world
+    config_class, streams_world = SimConfig, True
 
-        self.world = load_world(self.settings.world)
+    def __init__(self, *, node_name: str = "sim_node", **node_args) -> None:
+        super().__init__(node_name, **node_args)
+        self.settings: SimConfig
         self.drone = SimDrone(self.settings.start or self.world.start)
         self.rejected = 0
         self._last_t = self.now()
-        self.live = None
-        if self.settings.rerun != "off":
-            from ..viz import open_live
-
-            self.live = open_live(self.settings.rerun, world=self.world)
         group = MutuallyExclusiveCallbackGroup()
         self._pub = self.create_publisher(Odometry, "odom", odom_qos())
         self.create_subscription(Path, "plan", self._on_path, plan_reader_qos(), callback_group=group)
@@ -89,7 +70,7 @@ class SimNode(Node):
         return self.get_clock().now().nanoseconds * 1e-9
 
     def _on_path(self, path: Path) -> None:
-        guarded(self, self._follow, path)
+        self.guarded(self._follow, path)
 
     def _follow(self, path: Path) -> None:
         try:
@@ -107,7 +88,7 @@ class SimNode(Node):
         self.get_logger().info(f"following a Path of {len(times)} knots, {traj.end_time - traj.start_time:.1f} s{note}")
 
     def _tick(self) -> None:
-        guarded(self, self._publish_state)
+        self.guarded(self._publish_state)
 
     def _publish_state(self) -> None:
         t = self.now()
@@ -121,12 +102,6 @@ class SimNode(Node):
         self._pub.publish(state_to_odometry(state, t, self.settings.frame_id, self.settings.child_frame_id))
         if self.live is not None:
             self.live.log_pose(t, state)
-
-    def destroy_node(self) -> None:
-        if self.live is not None:
-            self.live.close()
-            self.live = None
-        super().destroy_node()
 
 
 def main(args=None) -> int:

@@ -28,10 +28,9 @@ from typing import Any, Optional
 
 import numpy as np
 import rerun as rr
-import rerun.blueprint as rrb
 
 from ..flight.config import rerun_problem
-from .rerun_viz import APP_ID, _quat_xyzw, log_world
+from .rerun_viz import APP_ID, _quat_xyzw, blueprint, log_world
 
 TIMELINE = "ros_time"
 FLUSH_TIMEOUT_S = 3.0  # on close: how long to wait for a viewer to take what is buffered
@@ -49,18 +48,6 @@ def parse_setting(text: str) -> LiveTarget:
         raise ValueError(rerun_problem(text))
     kind, _, arg = (text or "off").strip().partition(":")
     return LiveTarget(kind.lower(), arg.strip())
-
-
-def live_blueprint() -> rrb.Blueprint:
-    return rrb.Blueprint(
-        rrb.Horizontal(
-            rrb.Spatial3DView(origin="world", name="3D"),
-            rrb.Vertical(rrb.TextDocumentView(origin="monitor", name="Monitor"),
-                         rrb.TextDocumentView(origin="status", name="Plan"),
-                         rrb.TextDocumentView(origin="command", name="Command"),
-                         rrb.TextLogView(origin="log", name="Log"), row_shares=[1, 2, 2, 3]),
-            column_shares=[3, 1]),
-        collapse_panels=False)
 
 
 _lock = threading.Lock()
@@ -99,11 +86,11 @@ def _open(target: LiveTarget) -> rr.RecordingStream:
             os.environ["RERUN"] = saved
     if target.kind == "save":
         Path(target.arg).parent.mkdir(parents=True, exist_ok=True)
-        rec.save(target.arg, default_blueprint=live_blueprint())
+        rec.save(target.arg, default_blueprint=blueprint(monitor=True))
     elif target.kind == "spawn":
-        rec.spawn(default_blueprint=live_blueprint())
+        rec.spawn(default_blueprint=blueprint(monitor=True))
     else:
-        rec.connect_grpc(target.arg or None, default_blueprint=live_blueprint())
+        rec.connect_grpc(target.arg or None, default_blueprint=blueprint(monitor=True))
     return rec
 
 

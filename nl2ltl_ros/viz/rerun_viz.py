@@ -32,15 +32,18 @@ import rerun.blueprint as rrb
 APP_ID = "nl2ltl_ros"
 
 
-def blueprint() -> rrb.Blueprint:
+def blueprint(monitor: bool = False) -> rrb.Blueprint:
+    """A 3D view beside the text panels: status, command and log; ``monitor``: the live
+    monitor's verdicts on top (the running nodes' streams)."""
+    panels = [rrb.TextDocumentView(origin="status", name="Status"),
+              rrb.TextDocumentView(origin="command", name="Command"),
+              rrb.TextLogView(origin="log", name="Log")]
+    shares = [2, 2, 3]
+    if monitor:
+        panels, shares = [rrb.TextDocumentView(origin="monitor", name="Monitor"), *panels], [1, *shares]
     return rrb.Blueprint(
-        rrb.Horizontal(
-            rrb.Spatial3DView(origin="world", name="3D"),
-            rrb.Vertical(rrb.TextDocumentView(origin="status", name="Status"),
-                         rrb.TextDocumentView(origin="command", name="Command"),
-                         rrb.TextLogView(origin="log", name="Log"), row_shares=[2, 2, 3]),
-            column_shares=[3, 1],
-        ),
+        rrb.Horizontal(rrb.Spatial3DView(origin="world", name="3D"), rrb.Vertical(*panels, row_shares=shares),
+                       column_shares=[3, 1]),
         collapse_panels=False,
     )
 

@@ -8,7 +8,7 @@ multi-process test and the demo use the real components.
 from __future__ import annotations
 
 import enum
-import time
+import threading
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -45,18 +45,23 @@ TABLE = {
 }
 
 
+def _hold(gate: threading.Event | None) -> None:
+    """Block until the test opens ``gate``: it decides when the work ends, whatever the machine's load."""
+    if gate is not None and not gate.wait(120.0):
+        raise RuntimeError("the test never opened the gate")
+
+
 class FakeTranslator:
     name = "fake-table"
 
-    def __init__(self, delay: float = 0.0) -> None:
+    def __init__(self, gate: threading.Event | None = None) -> None:
         self.domain = load_domain("drone")
-        self.delay = delay
+        self.gate = gate
         self.calls = 0
 
     def translate(self, text: str) -> FakeTranslation:
         self.calls += 1
-        if self.delay:
-            time.sleep(self.delay)
+        _hold(self.gate)
         key = text.strip().lower().rstrip(".")
         if key == "crash":
             raise RuntimeError("model exploded")
@@ -72,15 +77,14 @@ class FakeTranslator:
 class FakePlanner:
     """Straight lines start → centre of each AP in order of appearance, then hover (a lasso)."""
 
-    def __init__(self, delay: float = 0.0, horizon: int = 12, dt: float = 0.5) -> None:
+    def __init__(self, horizon: int = 12, dt: float = 0.5, gate: threading.Event | None = None) -> None:
         self.world = load_world("drone")
-        self.delay, self.horizon, self.dt = delay, horizon, dt
+        self.horizon, self.dt, self.gate = horizon, dt, gate
         self.calls = 0
 
     def plan(self, formula, start=None) -> PlanResult:
         self.calls += 1
-        if self.delay:
-            time.sleep(self.delay)
+        _hold(self.gate)
         f = parse_infix(formula) if isinstance(formula, str) else formula
         text = print_infix(f)
         names = [a for a in dict.fromkeys(text.replace("(", " ").replace(")", " ").split()) if a in atoms(f)]

@@ -3,19 +3,17 @@
 from __future__ import annotations
 
 import subprocess
-import sys
 
 import pytest
+from conftest import CLI
 
 pytestmark = pytest.mark.ros
-
-CLI = [sys.executable, "-m", "nl2ltl_ros.cli"]
 
 
 def test_send_prints_formula_and_plan(session_factory):
     session_factory()
-    out = subprocess.run(CLI + ["send", "swing by landmark 1 before ending up in the red room", "--timeout", "30"],
-                         capture_output=True, text=True, timeout=90)
+    out = subprocess.run(CLI + ["send", "swing by landmark 1 before ending up in the red room", "--timeout", "60"],
+                         capture_output=True, text=True, timeout=180)
     assert out.returncode == 0, out.stderr
     assert "ltl: F(landmark_1 & F(red_room))" in out.stdout
     assert "plan        optimal" in out.stdout and "poses" in out.stdout
@@ -23,20 +21,20 @@ def test_send_prints_formula_and_plan(session_factory):
 
 def test_send_json_and_exit_codes(session_factory):
     session_factory()
-    out = subprocess.run(CLI + ["send", "go to the kitchen", "--json", "--id", "k1"], capture_output=True,
-                         text=True, timeout=90)
+    out = subprocess.run(CLI + ["send", "go to the kitchen", "--json", "--id", "k1", "--timeout", "60"],
+                         capture_output=True, text=True, timeout=180)
     assert out.returncode == 1 and '"id": "k1"' in out.stdout and "unknown atomic proposition" in out.stdout
-    out = subprocess.run(CLI + ["send", "   "], capture_output=True, text=True, timeout=60)
+    out = subprocess.run(CLI + ["send", "   "], capture_output=True, text=True, timeout=120)
     assert out.returncode == 2
 
 
 def test_send_without_nodes_fails_clearly():
-    out = subprocess.run(CLI + ["send", "go", "--timeout", "2"], capture_output=True, text=True, timeout=60)
+    out = subprocess.run(CLI + ["send", "go", "--timeout", "2"], capture_output=True, text=True, timeout=120)
     assert out.returncode == 1 and "nl2ltl-ros bringup" in out.stderr
 
 
 def test_bringup_help_lists_modes():
-    out = subprocess.run(CLI + ["bringup", "--help"], capture_output=True, text=True, timeout=60)
+    out = subprocess.run(CLI + ["bringup", "--help"], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0 and "--processes" in out.stdout
 
 
@@ -44,7 +42,7 @@ def test_demo_with_a_given_model_writes_table_and_recording(tiny_model, tmp_path
     rrd = tmp_path / "demo.rrd"
     out = subprocess.run(CLI + ["demo", "--model-dir", str(tiny_model), "--time-limit", "5", "--rrd", str(rrd),
                                 "go to the blue room", "swing by landmark 1 before ending up in the red room"],
-                         capture_output=True, text=True, timeout=180)
+                         capture_output=True, text=True, timeout=480)
     assert out.returncode in (0, 1), out.stderr[-2000:]  # 1: the tiny model's answers fall below the threshold
     lines = out.stdout.splitlines()
     head = next(i for i, ln in enumerate(lines) if ln.startswith("command"))
@@ -69,29 +67,17 @@ def test_cached_model_is_not_retrained(tmp_path, monkeypatch):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("mode", [[], ["--processes"]], ids=["one-process", "two-processes"])
-def test_bringup_then_send_then_ctrl_c(mode, tiny_model, tmp_path):
-    import signal
-
+def test_bringup_then_send_then_ctrl_c(mode, bringup, tiny_model, tmp_path):
     from conftest import write_params
 
     tp = write_params(tmp_path / "t.yaml", "translator_node", model_dir=str(tiny_model), confidence_threshold=0.0)
     pp = write_params(tmp_path / "p.yaml", "planner_node", horizon=12, time_limit=5.0)
-    bring = subprocess.Popen(CLI + ["bringup", "--translator-params", str(tp), "--planner-params", str(pp)] + mode,
-                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    try:
-        out = subprocess.run(CLI + ["send", "go to the blue room", "--timeout", "90"], capture_output=True,
-                             text=True, timeout=150)
-        assert "translation ok" in out.stdout, out.stdout + out.stderr
-        assert out.returncode in (0, 1) and "plan        " in out.stdout  # 1: the tiny model's formula may be infeasible
-    finally:
-        bring.send_signal(signal.SIGINT)
-        try:
-            log = bring.communicate(timeout=40)[0]
-        except subprocess.TimeoutExpired:
-            bring.kill()
-            log = bring.communicate()[0]
-            pytest.fail("bringup did not stop on Ctrl-C:\n" + log[-2000:])
-    assert bring.returncode == 0, log[-2000:]
+    b = bringup("--translator-params", str(tp), "--planner-params", str(pp), *mode)
+    out = subprocess.run(CLI + ["send", "go to the blue room", "--timeout", "120"], capture_output=True,
+                         text=True, timeout=240)
+    assert "translation ok" in out.stdout, out.stdout + out.stderr + b.log()[-2000:]
+    assert out.returncode in (0, 1) and "plan        " in out.stdout  # 1: the tiny model's formula may be infeasible
+    assert b.stop() == 0, b.log()[-2000:]
 
 
 def test_cli_does_not_import_rclpy():

@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from conftest import write_params
+from conftest import STOP_S, WAIT_S, write_params
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
@@ -39,7 +39,7 @@ def workspace(tmp_path_factory):
             shutil.copy2(p, src / name)
     exe = str(COLCON) if COLCON.exists() else shutil.which("colcon")
     out = subprocess.run([exe, "build", "--packages-select", "nl2ltl_ros", "--event-handlers", "console_direct-"],
-                         cwd=ws, capture_output=True, text=True, timeout=300)
+                         cwd=ws, capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
     return ws
 
@@ -66,7 +66,7 @@ def test_colcon_installs_executables_and_share(workspace):
     code = ("import nl2ltl_ros.resources as r, nl2ltl_ros.ros.translator_node as t, nl2ltl_ros.viz as v; "
             "print(t.__file__); print(v.__file__); print(r.share_dir())")
     out = subprocess.run([sys.executable, "-c", code], cwd="/", env=_env(workspace),
-                         capture_output=True, text=True, timeout=60)
+                         capture_output=True, text=True, timeout=180)
     assert out.returncode == 0, out.stderr
     node_file, viz_file, share_line = out.stdout.splitlines()
     for f in (node_file, viz_file):
@@ -84,14 +84,14 @@ def test_installed_translator_node_runs_with_a_params_file(workspace, tiny_model
                             cwd="/", env=_env(workspace), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
         with Session(nodes=()) as s:
-            assert s.client.wait_for_nodes(60.0, planner=False), "installed translator_node did not come up"
+            assert s.client.wait_for_nodes(2 * WAIT_S, planner=False), "installed translator_node did not come up"
             i = s.client.send("go to the blue room")
-            a = s.client.wait(i, 60, plan=False, resend_every=3.0)
+            a = s.client.wait(i, 2 * WAIT_S, plan=False, resend_every=3.0)
             assert a.translation and a.translation["status"] == "ok"
             assert a.translation["model"] == str(tiny_model)
     finally:
         proc.terminate()
-        log = proc.communicate(timeout=20)[0]
+        log = proc.communicate(timeout=STOP_S)[0]
     assert "translating commands with" in log
 
 
@@ -99,5 +99,5 @@ def test_installed_planner_node_refuses_bad_params(workspace, tmp_path):
     exe = workspace / "install" / "nl2ltl_ros" / "lib" / "nl2ltl_ros" / "planner_node"
     bad = write_params(tmp_path / "p.yaml", "planner_node", world="atlantis")
     out = subprocess.run([str(exe), "--ros-args", "--params-file", str(bad)], env=_env(workspace), cwd="/",
-                         capture_output=True, text=True, timeout=120)
+                         capture_output=True, text=True, timeout=240)
     assert out.returncode == 1 and "atlantis" in out.stderr

@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
-from conftest import write_params
+from conftest import WAIT_S, wait_until, write_params
 
 from nl2ltl_ros.ros import messages as m
 from nl2ltl_ros.ros.monitor_node import add_flight_nodes
@@ -22,16 +20,30 @@ def flight(session_factory, tmp_path):
     params = write_params(tmp_path / "p.yaml", "planner_node", horizon=12, dt=0.5, time_limit=20.0)
     s = session_factory(planner_params=str(params), real_planner=True)
     watcher = add_flight_nodes(s, sim_overrides=[Parameter("rate", value=30.0)])
-    assert watcher.wait_odom(10.0, count=3), "sim_node publishes no odom"
+    assert watcher.wait_odom(WAIT_S, count=3), "sim_node publishes no odom"
     return s, watcher
 
 
-def _fly(s, watcher, text: str, timeout: float = 40.0):
+def _fly(s, watcher, text: str):
     i = s.client.send(text)
-    a = s.client.wait(i, timeout)
+    a = s.client.wait(i, 2 * WAIT_S)
     assert a.status and a.status["status"] in ("optimal", "feasible"), a.status
-    verdict = watcher.wait_final(i, a.status["horizon"] * a.status["dt"] + 10.0)
+    verdict = watcher.wait_final(i, a.status["horizon"] * a.status["dt"] + WAIT_S)
     return a, verdict
+
+
+def _at_rest(watcher, a) -> np.ndarray:
+    """The drone's state once the flight of answer ``a`` is over and it holds still (two odometry
+    samples 0.3 s apart agree): a verdict such as "satisfied" comes on arrival, the flight goes on."""
+    here = None
+
+    def still() -> bool:
+        nonlocal here
+        before, here = here, watcher.odom_state.copy()
+        return before is not None and np.allclose(before, here, atol=1e-9)
+
+    assert wait_until(still, a.status["horizon"] * a.status["dt"] + WAIT_S, every=0.3), "the drone never came to rest"
+    return here
 
 
 def test_a_command_is_flown_and_monitored_to_satisfied(flight):
@@ -42,24 +54,17 @@ def test_a_command_is_flown_and_monitored_to_satisfied(flight):
     assert v["formula"] == a.status["ltl"] and v["plan_start"] == a.status["path_stamp"]
     history = watcher.verdicts[a.id]
     assert history[0]["verdict"] == "pending" and not history[0]["final"]
-    time.sleep(0.3)
-    assert s.planner_node.world.regions["red_room"].contains(watcher.odom_state[:3])
+    last = a.path.poses[-1].pose.position
+    rest = _at_rest(watcher, a)
+    assert np.allclose(rest[:3], [last.x, last.y, last.z], atol=1e-6)  # the sim holds the plan's last pose
+    assert s.planner_node.world.regions["red_room"].contains(rest[:3])
 
 
 def test_the_next_command_is_planned_from_where_the_drone_is(flight):
     s, watcher = flight
     a1, v1 = _fly(s, watcher, "go to the red room")
     assert v1["verdict"] == "satisfied"
-    # "satisfied" comes as soon as the red room is reached; wait until the flight ends and the
-    # drone holds still (two odometry samples 0.3 s apart agree), then remember where it is
-    here, deadline = watcher.odom_state.copy(), time.monotonic() + a1.status["horizon"] * a1.status["dt"] + 10
-    while time.monotonic() < deadline:
-        time.sleep(0.3)
-        now = watcher.odom_state.copy()
-        if np.allclose(now, here, atol=1e-9):
-            break
-        here = now
-    assert np.allclose(watcher.odom_state, here, atol=1e-9), "the drone never came to rest"
+    here = _at_rest(watcher, a1)  # where the next plan must start
     a2, v2 = _fly(s, watcher, "visit the blue room")
     assert a2.status["start_source"] == "odom", a2.status
     assert np.allclose(a2.status["start"][:3], here[:3], atol=1e-6)
@@ -77,13 +82,14 @@ def test_sim_ignores_a_path_it_cannot_follow(flight):
     pub = s.client.create_publisher(Path, "plan", latched_qos())
     bad = Path()
     bad.header.frame_id = "odom"  # another frame: no tf here
-    end = time.monotonic() + 5
-    while s.sim_node.rejected == 0 and time.monotonic() < end:
+
+    def rejected() -> bool:  # published until heard (the sim reads plan volatile: no latched replay)
         pub.publish(bad)
-        time.sleep(0.1)
-    assert s.sim_node.rejected >= 1
+        return s.sim_node.rejected >= 1
+
+    assert wait_until(rejected, every=0.1)
     n = watcher.odom_count
-    assert watcher.wait_odom(5.0, count=n + 3)  # still flying (holding), still publishing
+    assert watcher.wait_odom(WAIT_S, count=n + 3)  # still flying (holding), still publishing
     assert np.allclose(watcher.odom_state[:3], before[:3])
 
 

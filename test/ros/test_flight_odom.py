@@ -9,6 +9,7 @@ import time
 
 import numpy as np
 import pytest
+from conftest import WAIT_S, wait_until
 
 from nl2ltl_ros.ros import messages as m
 from nl2ltl_ros.ros.odom import OdomError, odom_qos, odometry_to_state, state_to_odometry
@@ -49,15 +50,18 @@ def test_other_frames_and_zero_quaternions_are_refused_and_nan_passes_through():
     assert math.isnan(odometry_to_state(msg)[0][0])
 
 
+ODOM_TIMEOUT = 30.0  # odometry this old still counts: a loaded machine may take seconds from publish to plan
+STALE = 100.0  # how old the stale sample is
+
+
 @pytest.fixture
 def planner_with_odom(session_factory):
-    s = session_factory(nodes=("planner",))
     from nav_msgs.msg import Odometry
+    from rclpy.parameter import Parameter
 
+    s = session_factory(nodes=("planner",), planner_overrides=[Parameter("odom_timeout", value=ODOM_TIMEOUT)])
     pub = s.client.create_publisher(Odometry, "odom", odom_qos())
-    end = time.monotonic() + 5
-    while pub.get_subscription_count() < 1 and time.monotonic() < end:
-        time.sleep(0.05)
+    assert wait_until(lambda: pub.get_subscription_count() >= 1), "the planner does not read odom"
     return s, pub
 
 
@@ -74,7 +78,7 @@ def _plan_with(s, pub, msg, ident: str) -> dict:
     tpub.publish(String(data=f'{{"id": "{ident}", "command": "c", "status": "ok", "ltl": "F(blue_room)", '
                              '"canonical": "", "confidence": 1.0, "candidates": [], "model": "t", "latency_ms": 0.0, '
                              '"error": null}'))
-    a = s.client.wait(ident, 10.0)
+    a = s.client.wait(ident, WAIT_S)
     assert a.status is not None and m.schema_errors(a.status, "plan_status") == []
     return a.status
 
@@ -106,7 +110,7 @@ def test_unusable_odometry_falls_back_with_the_reason(planner_with_odom, change,
         x[1] = math.nan
     if change == "outside":
         x[0] = 50.0
-    msg = state_to_odometry(x, now - 10.0 if change == "stale" else now, "odom" if change == "frame" else "map")
+    msg = state_to_odometry(x, now - STALE if change == "stale" else now, "odom" if change == "frame" else "map")
     st = _plan_with(s, pub, msg, f"bad-{change}")
     assert st["start_source"] == "config" and why in st["start_reason"], st
     assert st["status"] == "optimal"  # the plan still comes, from the configured start

@@ -8,9 +8,9 @@ counts an internal error.
 from __future__ import annotations
 
 import json
-import time
 
 import pytest
+from conftest import WAIT_S, translation_payload, wait_until
 from fakes import FakeTranslator
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
@@ -18,16 +18,7 @@ from std_msgs.msg import String
 from nl2ltl_ros.ros import messages as m
 from nl2ltl_ros.ros.qos import latched_qos
 
-pytestmark = [pytest.mark.ros, pytest.mark.timeout(60)]
-
-
-def _wait(pred, timeout=10.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if pred():
-            return True
-        time.sleep(0.02)
-    return False
+pytestmark = [pytest.mark.ros, pytest.mark.timeout(300)]
 
 
 def _new_answers(client, before: set, plan: bool = True):
@@ -54,7 +45,7 @@ def test_hostile_commands_are_answered_with_their_id(session_factory):
     for raw, ident, words in HOSTILE_COMMANDS:
         before = set(s.client.answers)
         s.client.send_raw(raw)
-        assert _wait(lambda: _new_answers(s.client, before)), f"no answer to {raw[:40]!r}"
+        assert wait_until(lambda: _new_answers(s.client, before)), f"no answer to {raw[:40]!r}"
         (a,) = _new_answers(s.client, before)
         assert a.translation["status"] == "error" and words in a.translation["error"], (raw[:40], a.translation)
         assert a.status["status"] == "error"
@@ -63,23 +54,20 @@ def test_hostile_commands_are_answered_with_their_id(session_factory):
     for node in (s.translator_node, s.planner_node):
         assert node.counts["internal_errors"] == 0
     ident = s.client.send("visit the blue room")  # both nodes still alive
-    assert s.client.wait(ident, 5).status["status"] == "optimal"
+    assert s.client.wait(ident, WAIT_S).status["status"] == "optimal"
 
 
 def test_bom_before_json_is_read_as_json(session_factory):
     tr = FakeTranslator()
     s = session_factory(translator=tr)
     s.client.send_raw('\ufeff{"id": "bom1", "command": "visit the blue room"}')
-    a = s.client.wait("bom1", 5)
+    a = s.client.wait("bom1", WAIT_S)
     assert a.translation["command"] == "visit the blue room" and a.status["status"] == "optimal"
     assert tr.calls == 1
 
 
 def _translation(ident, ltl, **kw):
-    p = {"id": ident, "command": "c", "status": "ok", "ltl": ltl, "canonical": "", "confidence": 0.9,
-         "candidates": [], "model": "test", "latency_ms": 1.0, "error": None}
-    p.update(kw)
-    return p
+    return translation_payload(ident, ltl, confidence=0.9, **kw)  # 0.9: replaced by NaN below
 
 
 def test_hostile_ltl_messages_are_answered(session_factory):
@@ -100,7 +88,7 @@ def test_hostile_ltl_messages_are_answered(session_factory):
     ]
     for raw, ident, words in cases:
         pub.publish(String(data=raw))
-        assert _wait(lambda: ident in s.client.answers and s.client.answers[ident].status, 15), raw[:60]
+        assert wait_until(lambda: ident in s.client.answers and s.client.answers[ident].status), raw[:60]
         st = s.client.answers[ident].status
         assert words in st["reason"] or st["status"] == words, (ident, st)
     assert s.planner_node.counts["internal_errors"] == 0
@@ -111,25 +99,28 @@ def test_default_qos_publisher_on_ltl_is_planned_once(session_factory):
     volatile = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
     vpub = s.client.create_publisher(String, "ltl", volatile)  # what `ros2 topic pub` makes
     lpub = s.client.create_publisher(String, "ltl", latched_qos())
-    assert _wait(lambda: vpub.get_subscription_count() >= 1 and lpub.get_subscription_count() >= 1)
+    assert wait_until(lambda: vpub.get_subscription_count() >= 1 and lpub.get_subscription_count() >= 1)
     vpub.publish(String(data=json.dumps(_translation("vol1", "F blue_room"))))
     lpub.publish(String(data=json.dumps(_translation("lat1", "F red_room"))))
     for ident in ("vol1", "lat1"):
-        assert _wait(lambda: ident in s.client.answers and s.client.answers[ident].status), ident
+        assert wait_until(lambda: ident in s.client.answers and s.client.answers[ident].status), ident
         assert s.client.answers[ident].status["status"] == "optimal"
-    time.sleep(0.3)
-    assert s.planner_node.counts["received"] == 2  # the latched sample reached both subscriptions: once
+    # a last sample on the volatile publisher, answered after the others were handled: by then a
+    # second copy of the latched one (through the transient-local subscription) would be counted too
+    vpub.publish(String(data=json.dumps(_translation("vol2", "F green_room"))))
+    assert wait_until(lambda: "vol2" in s.client.answers and s.client.answers["vol2"].status)
+    assert s.planner_node.counts["received"] == 3  # the latched sample reached both subscriptions: once
 
 
 def test_reused_id_with_another_command_is_an_error(session_factory):
     s = session_factory()
     first = s.client.send("swing by landmark 1 before ending up in the red room", "same-id")
-    assert s.client.wait(first, 5).status["status"] == "optimal"
+    assert s.client.wait(first, WAIT_S).status["status"] == "optimal"
     before = s.client.answers["same-id"].translation
     got = []
     sub = s.client.create_subscription(String, "ltl", lambda msg: got.append(json.loads(msg.data)), 10)
     s.client.send_raw(json.dumps({"id": "same-id", "command": "go to the blue room"}))
-    assert _wait(lambda: any(g["status"] == "error" for g in got))
+    assert wait_until(lambda: any(g["status"] == "error" for g in got))
     err = [g for g in got if g["status"] == "error"][0]
     assert err["id"] == "same-id" and "id reused with a different command" in err["error"]
     assert all(g["ltl"] != "F(blue_room)" for g in got)  # never another command's formula
@@ -145,15 +136,13 @@ def test_resent_request_is_translated_and_planned_once(session_factory):
     raw = json.dumps({"id": "again", "command": "go to the red room"})
     for _ in range(100):
         s.client.send_raw(raw)
-        time.sleep(0.005)
-    assert _wait(lambda: s.translator_node.counts["received"] == 100)
-    time.sleep(0.5)
+    assert wait_until(lambda: s.translator_node.counts["received"] == 100)
+    assert s.client.wait("again", WAIT_S).status["status"] == "optimal"
     assert tr.calls == 1 and pl.calls == 1
-    assert s.client.answers["again"].status["status"] == "optimal"
     # a restarted translator (empty memory) translates it again: the planner replays, does not re-plan
     t2 = session_factory(nodes=("translator",), translator=FakeTranslator())
     t2.client.send_raw(raw)
-    assert _wait(lambda: s.planner_node.counts["replayed"] >= 1)
+    assert wait_until(lambda: s.planner_node.counts["replayed"] >= 1)
     assert pl.calls == 1
 
 
@@ -174,8 +163,13 @@ def test_ids_with_control_characters_are_escaped_in_both_nodes_logs(session_fact
     s = session_factory()
     forged = "x\n[FATAL] [0.0] [planner_node]: \u001b[31mforged"
     s.client.send_raw(json.dumps({"id": forged, "command": "   "}))  # an empty command: both nodes log it
-    assert s.client.wait(forged, 5).status["status"] == "error"
-    time.sleep(0.3)
-    err = capfd.readouterr().err
-    assert err.count("\\n[FATAL] [0.0] [planner_node]: \\x1b[31mforged") >= 2, err[-2000:]
+    assert s.client.wait(forged, WAIT_S).status["status"] == "error"
+    escaped, err = "\\n[FATAL] [0.0] [planner_node]: \\x1b[31mforged", ""
+
+    def both_logged() -> bool:  # the log lines may be written after the answers were published
+        nonlocal err
+        err += capfd.readouterr().err
+        return err.count(escaped) >= 2
+
+    assert wait_until(both_logged, every=0.2), err[-2000:]
     assert not any(line.startswith("[FATAL]") for line in err.splitlines())

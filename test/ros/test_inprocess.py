@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import json
-import time
+import threading
 
 import numpy as np
 import pytest
-from conftest import write_params
-from fakes import FakePlanner, FakeTranslator
+from conftest import WAIT_S, wait_until, write_params
+from fakes import FakePlanner
 
 from nl2ltl_ros.ltl import evaluate, from_spot
 from nl2ltl_ros.ros import messages as m
@@ -29,7 +29,7 @@ def _satisfies(ltl: str, path, world, loop_index: int) -> bool:
 def test_command_to_formula_to_path_with_fakes(session_factory):
     s = session_factory()
     i = s.client.send("swing by landmark 1 before ending up in the red room")
-    a = s.client.wait(i, 10)
+    a = s.client.wait(i, WAIT_S)
     assert m.schema_errors(a.translation, "translation") == []
     assert a.translation["status"] == "ok" and a.translation["ltl"] == "F(landmark_1 & F(red_room))"
     assert m.schema_errors(a.status, "plan_status") == [] and a.status["status"] == "optimal"
@@ -43,7 +43,7 @@ def test_real_planner_path_satisfies_the_formula(session_factory, tmp_path):
     params = write_params(tmp_path / "p.yaml", "planner_node", horizon=16, time_limit=10.0)
     s = session_factory(planner_params=str(params), real_planner=True)
     i = s.client.send("swing by landmark 1 before ending up in the red room")
-    a = s.client.wait(i, 60)
+    a = s.client.wait(i, 2 * WAIT_S)
     assert a.status["status"] in ("optimal", "feasible"), a.status
     assert a.status["verified"] and a.path is not None
     p = path_positions(a.path)
@@ -60,7 +60,7 @@ def test_real_tiny_translator_in_process(session_factory, tiny_model):
     tr = Translator.load(tiny_model, TranslatorConfig(confidence_threshold=0.0))
     s = session_factory(translator=tr, planner=FakePlanner())
     i = s.client.send("go to the blue room")
-    a = s.client.wait(i, 30)
+    a = s.client.wait(i, WAIT_S)
     assert a.translation["status"] == "ok" and a.translation["ltl"]
     assert m.schema_errors(a.translation, "translation") == []
     assert a.status is not None
@@ -69,13 +69,13 @@ def test_real_tiny_translator_in_process(session_factory, tiny_model):
 def test_late_subscriber_gets_the_latched_results(session_factory):
     s = session_factory()
     i = s.client.send("visit the blue room")
-    assert s.client.wait(i, 10).path is not None
+    assert s.client.wait(i, WAIT_S).path is not None
     from nl2ltl_ros.ros.client import CommandClient
 
     late = CommandClient(node_name="late", context=s.context)
     s.executor.add_node(late)
     try:
-        a = late.wait(i, 5)
+        a = late.wait(i, WAIT_S)
         assert a.translation and a.translation["id"] == i
         assert a.status and a.status["id"] == i and a.path is not None
     finally:
@@ -91,9 +91,7 @@ def test_regions_are_latched_markers(session_factory):
     s = session_factory()
     got = []
     sub = s.client.create_subscription(MarkerArray, "regions", got.append, result_reader_qos(depth=1))
-    end = time.monotonic() + 5
-    while not got and time.monotonic() < end:
-        time.sleep(0.05)
+    assert wait_until(lambda: got), "no latched regions"
     s.client.destroy_subscription(sub)
     cubes = [mk for mk in got[0].markers if mk.type == Marker.CUBE]
     labels = {mk.text for mk in got[0].markers if mk.type == Marker.TEXT_VIEW_FACING}
@@ -101,14 +99,19 @@ def test_regions_are_latched_markers(session_factory):
 
 
 def test_node_stays_responsive_while_planning(session_factory):
-    s = session_factory(planner=FakePlanner(delay=3.0))
-    slow = s.client.send("visit the blue room")
-    time.sleep(0.3)  # the planner is now busy in its work group
-    s.client.send_raw('{"id": "bad-1", "command": ""}')
-    a = s.client.wait("bad-1", 2.5)
-    assert a.status and a.status["status"] == "error", "error answer must not wait for the MILP"
-    assert not s.client.answers[slow].status, "the error was answered while the slow plan was still running"
-    assert s.client.wait(slow, 10).status["status"] == "optimal"
+    gate = threading.Event()  # the plan does not end until the test says so
+    planner = FakePlanner(gate=gate)
+    s = session_factory(planner=planner)
+    try:
+        slow = s.client.send("visit the blue room")
+        assert wait_until(lambda: planner.calls == 1)  # the planner is now busy in its work group
+        s.client.send_raw('{"id": "bad-1", "command": ""}')
+        a = s.client.wait("bad-1", WAIT_S)
+        assert a.status and a.status["status"] == "error", "error answer must not wait for the MILP"
+        assert not s.client.answers[slow].status, "the error was answered while the slow plan was still running"
+    finally:
+        gate.set()
+    assert s.client.wait(slow, WAIT_S).status["status"] == "optimal"
 
 
 def test_bare_formula_on_ltl_is_planned(session_factory):
@@ -119,9 +122,7 @@ def test_bare_formula_on_ltl_is_planned(session_factory):
     s = session_factory(nodes=("planner",))
     pub = s.client.create_publisher(String, "ltl", latched_qos())
     pub.publish(String(data="F ( blue_room )"))
-    end = time.monotonic() + 5
-    while time.monotonic() < end and not any(a.status for a in s.client.answers.values()):
-        time.sleep(0.05)
+    assert wait_until(lambda: any(a.status for a in list(s.client.answers.values())))
     st = [a.status for a in s.client.answers.values() if a.status]
     assert st and st[0]["status"] == "optimal" and st[0]["ltl"] == "F ( blue_room )"
     assert json.loads(json.dumps(st[0])) == st[0]

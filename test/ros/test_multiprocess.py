@@ -9,10 +9,9 @@ from __future__ import annotations
 
 import signal
 import subprocess
-import time
 
 import pytest
-from conftest import write_params
+from conftest import STOP_S, WAIT_S, wait_until, write_params
 
 from nl2ltl_ros.ros import messages as m
 from nl2ltl_ros.ros.bringup import Session, node_command
@@ -45,14 +44,14 @@ class Procs:
     def kill(self, node: str) -> None:
         p = self.procs.pop(node)
         p.send_signal(signal.SIGKILL)
-        p.wait(10)
+        p.wait(WAIT_S)
 
     def stop_all(self) -> None:
         for p in self.procs.values():
             p.send_signal(signal.SIGINT)
         for p in self.procs.values():
             try:
-                p.wait(10)
+                p.wait(STOP_S)
             except subprocess.TimeoutExpired:
                 p.kill()
         for log in self.logs:
@@ -76,9 +75,9 @@ def test_two_processes_command_to_path_then_kill_and_restart(procs):
     procs.start("translator_node")
     procs.start("planner_node")
     with Session(nodes=()) as s:
-        assert s.client.wait_for_nodes(60.0), "nodes did not come up"
+        assert s.client.wait_for_nodes(2 * WAIT_S), "nodes did not come up"
         i = s.client.send("swing by landmark 1 before ending up in the red room")
-        a = s.client.wait(i, 90)
+        a = s.client.wait(i, 2 * WAIT_S, resend_every=5.0)
         assert a.translation and m.schema_errors(a.translation, "translation") == []
         assert a.translation["status"] == "ok" and a.translation["model"]
         assert a.status and m.schema_errors(a.status, "plan_status") == []
@@ -91,22 +90,20 @@ def test_two_processes_command_to_path_then_kill_and_restart(procs):
         procs.kill("planner_node")
         before = a.status_count
         procs.start("planner_node")
-        end = time.monotonic() + 60
-        while s.client.answers[i].status_count == before and time.monotonic() < end:
-            time.sleep(0.1)
-        assert s.client.answers[i].status_count > before, "restarted planner did not resume"
+        assert wait_until(lambda: s.client.answers[i].status_count > before, 2 * WAIT_S), \
+            "restarted planner did not resume"
 
         # translator killed and restarted: new commands are answered again
         procs.kill("translator_node")
         procs.start("translator_node")
-        assert s.client.wait_for_nodes(60.0)
+        assert s.client.wait_for_nodes(2 * WAIT_S)
         j = s.client.send("go to the blue room")
-        b = s.client.wait(j, 90, resend_every=2.0)  # the first may reach the dead process
+        b = s.client.wait(j, 2 * WAIT_S, resend_every=2.0)  # the first may reach the dead process
         assert b.translation and b.translation["status"] == "ok" and b.status is not None
 
 
 def test_model_load_failure_exits_nonzero_with_a_clear_message(tmp_path):
     params = write_params(tmp_path / "bad.yaml", "translator_node", model_dir=str(tmp_path / "no-model"))
-    out = subprocess.run(node_command("translator_node", str(params)), capture_output=True, text=True, timeout=60)
+    out = subprocess.run(node_command("translator_node", str(params)), capture_output=True, text=True, timeout=240)
     assert out.returncode == 1
     assert "cannot load the translation model" in out.stderr and "no-model" in out.stderr

@@ -6,11 +6,11 @@ from __future__ import annotations
 
 import json
 import subprocess
-import sys
 import time
 
 import numpy as np
 import pytest
+from conftest import CLI, WAIT_S, translation_payload, wait_until
 
 from nl2ltl_ros.ros import messages as m
 from nl2ltl_ros.ros.odom import odom_qos, state_to_odometry
@@ -29,8 +29,7 @@ def test_command_and_translation_carry_an_optional_start():
     assert m.parse_command("plain text").start is None
     with pytest.raises(m.PayloadError, match="start"):
         m.parse_command('{"id": "a", "command": "hi", "start": ["x", 1, 2]}')
-    base = {"id": "t", "command": "c", "status": "ok", "ltl": "F(blue_room)", "canonical": "",
-            "confidence": 1.0, "candidates": [], "model": "t", "latency_ms": 0.0, "error": None}
+    base = translation_payload("t", "F(blue_room)")
     assert m.parse_ltl(json.dumps(base)).start is None
     assert m.parse_ltl(json.dumps({**base, "start": STATE12})).start == tuple(STATE12)
 
@@ -39,12 +38,12 @@ def test_command_and_translation_carry_an_optional_start():
 def nodes_with_odom(session_factory):
     """Both nodes, and fresh odometry on ``odom`` (so a request start has something to beat)."""
     from nav_msgs.msg import Odometry
+    from rclpy.parameter import Parameter
 
-    s = session_factory()
+    # odometry up to 30 s old counts: on a loaded machine a command may take seconds to reach the planner
+    s = session_factory(planner_overrides=[Parameter("odom_timeout", value=30.0)])
     pub = s.client.create_publisher(Odometry, "odom", odom_qos())
-    end = time.monotonic() + 5
-    while pub.get_subscription_count() < 1 and time.monotonic() < end:
-        time.sleep(0.05)
+    assert wait_until(lambda: pub.get_subscription_count() >= 1), "the planner does not read odom"
     now = s.client.get_clock().now().nanoseconds * 1e-9
     for _ in range(3):  # best-effort reader: send a few
         pub.publish(state_to_odometry(ODOM, now))
@@ -54,7 +53,7 @@ def nodes_with_odom(session_factory):
 
 def _command(s, ident: str, start=None):
     s.client.send("visit the blue room", ident, start=start)
-    a = s.client.wait(ident, 10.0)
+    a = s.client.wait(ident, WAIT_S)
     assert a.translation is not None and a.status is not None, ident
     assert m.schema_errors(a.translation, "translation") == [] and m.schema_errors(a.status, "plan_status") == []
     return a
@@ -65,11 +64,10 @@ def _publish_ltl(s, ident: str, start) -> dict:
 
     from nl2ltl_ros.ros.qos import latched_qos
 
-    payload = {"id": ident, "command": "c", "status": "ok", "ltl": "F(blue_room)", "canonical": "",
-               "confidence": 1.0, "candidates": [], "model": "t", "latency_ms": 0.0, "error": None, "start": start}
+    payload = translation_payload(ident, "F(blue_room)", start=start)
     tpub = s.client.create_publisher(String, "ltl", latched_qos())
     tpub.publish(String(data=json.dumps(payload).replace("Infinity", "1e400")))  # 1e400 reads back as inf
-    a = s.client.wait(ident, 10.0)
+    a = s.client.wait(ident, WAIT_S)
     assert a.status is not None and m.schema_errors(a.status, "plan_status") == []
     return a.status
 
@@ -118,7 +116,7 @@ def test_a_non_finite_start_is_refused_with_the_id(nodes_with_odom, number, why)
     s = nodes_with_odom
     ident = f"nonfinite-{number}"
     s.client.send_raw(f'{{"id": "{ident}", "command": "visit the blue room", "start": [{number}, 4, 1]}}')
-    a = s.client.wait(ident, 10.0, plan=False)
+    a = s.client.wait(ident, WAIT_S, plan=False)
     assert a.translation["id"] == ident and a.translation["status"] == "error" and why in a.translation["error"]
     st = _publish_ltl(s, ident + "-ltl", [6.0, 4.0, 1e400])  # straight on ltl: the planner refuses it
     assert st["status"] == "error" and st["id"] == ident + "-ltl"
@@ -130,18 +128,18 @@ def test_the_same_id_with_another_start_is_a_conflict_not_a_replay(nodes_with_od
     assert _command(s, "same-1", REQUESTED).status["start_source"] == "request"
     s.client.answers.pop("same-1")
     s.client.send("visit the blue room", "same-1", start=[3.0, 3.0, 3.0])
-    a = s.client.wait("same-1", 10.0, plan=False)
+    a = s.client.wait("same-1", WAIT_S, plan=False)
     assert a.translation["status"] == "error" and "id reused" in a.translation["error"]
 
 
 def test_send_start_flag_plans_from_there(nodes_with_odom):
-    cli = [sys.executable, "-m", "nl2ltl_ros.cli", "send", "visit the blue room", "--json", "--timeout", "30"]
-    out = subprocess.run(cli + ["--start", "9,6,2"], capture_output=True, text=True, timeout=90)
+    cli = CLI + ["send", "visit the blue room", "--json", "--timeout", "60"]
+    out = subprocess.run(cli + ["--start", "9,6,2"], capture_output=True, text=True, timeout=180)
     assert out.returncode == 0, out.stderr
     translation, status = (json.loads(line) for line in out.stdout.splitlines())
     assert translation["start"] == REQUESTED and status["start_source"] == "request"
     assert status["start"][:3] == REQUESTED
-    out = subprocess.run(cli + ["--start", "50,4,1"], capture_output=True, text=True, timeout=90)
+    out = subprocess.run(cli + ["--start", "50,4,1"], capture_output=True, text=True, timeout=180)
     assert out.returncode == 1 and "outside the map bounds" in out.stdout
-    out = subprocess.run(cli + ["--start", "6,four,1"], capture_output=True, text=True, timeout=60)
+    out = subprocess.run(cli + ["--start", "6,four,1"], capture_output=True, text=True, timeout=120)
     assert out.returncode == 2 and "not comma-separated numbers" in out.stderr

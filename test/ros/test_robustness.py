@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import json
-import time
+import threading
 
 import pytest
-from conftest import rss_mb, write_params
+from conftest import WAIT_S, rss_mb, wait_until
 from fakes import FakePlanner, FakeTranslator
 from rclpy.parameter import Parameter
 from std_msgs.msg import String
@@ -36,14 +36,12 @@ BAD_COMMANDS = [
 ]
 
 
-def _answers(client, n_before: int, count: int, timeout: float = 10.0, translation: bool = True):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        done = [a for a in list(client.answers.values())[n_before:] if (a.translation or not translation) and a.status]
-        if len(done) >= count:
-            return done
-        time.sleep(0.05)
-    return [a for a in list(client.answers.values())[n_before:] if a.translation]
+def _answers(client, n_before: int, count: int, timeout: float = WAIT_S, translation: bool = True):
+    def done():
+        return [a for a in list(client.answers.values())[n_before:] if (a.translation or not translation) and a.status]
+
+    wait_until(lambda: len(done()) >= count, timeout)
+    return done() or [a for a in list(client.answers.values())[n_before:] if a.translation]
 
 
 def test_bad_command_corpus(session_factory):
@@ -58,10 +56,11 @@ def test_bad_command_corpus(session_factory):
         assert (a.translation["status"], a.status["status"]) == (want_t, want_p), (data[:40], a.translation, a.status)
         if want_t == "error":
             assert a.translation["error"]
-    assert s.translator_node.counts["answered"] == len(BAD_COMMANDS)
+    counted = s.translator_node.counts  # counted just after publishing: the answer may arrive first
+    assert wait_until(lambda: counted["answered"] == len(BAD_COMMANDS)), counted
     assert s.translator_node.counts["internal_errors"] == s.planner_node.counts["internal_errors"] == 0
     ident = s.client.send("visit the blue room")  # still alive and well
-    assert s.client.wait(ident, 5).status["status"] == "optimal"
+    assert s.client.wait(ident, WAIT_S).status["status"] == "optimal"
 
 
 def test_bad_formula_corpus(session_factory):
@@ -85,9 +84,8 @@ def test_bad_formula_corpus(session_factory):
         assert got and got[0].status["status"] == want, (text[:30], got and got[0].status)
         assert words in got[0].status["reason"]
     pub.publish(m.encode_string_cdr(b"F \xff"))
-    time.sleep(0.5)
-    assert any("UTF-8" in (a.status or {}).get("reason", "") for a in s.client.answers.values())
-    assert s.planner_node.counts["answered"] == len(cases) + 1
+    assert wait_until(lambda: any("UTF-8" in (a.status or {}).get("reason", "") for a in list(s.client.answers.values())))
+    assert wait_until(lambda: s.planner_node.counts["answered"] == len(cases) + 1), s.planner_node.counts
     assert s.planner_node.counts["internal_errors"] == 0
 
 
@@ -95,7 +93,7 @@ def test_burst_of_1000_commands_every_id_answered(session_factory):
     s = session_factory(translator=FakeTranslator(), planner=FakePlanner(horizon=4))
     rss0 = rss_mb()
     ids = [s.client.send(f"echo {k}", ident=f"b{k}") for k in range(1000)]
-    got = s.client.wait_all(ids, timeout=90)
+    got = s.client.wait_all(ids, timeout=4 * WAIT_S)
     missing_t = [i for i in ids if got[i].translation is None]
     missing_p = [i for i in ids if got[i].status is None]
     assert not missing_t and not missing_p, (len(missing_t), len(missing_p))
@@ -106,10 +104,14 @@ def test_burst_of_1000_commands_every_id_answered(session_factory):
 
 
 def test_full_queue_is_answered_not_dropped(session_factory):
-    s = session_factory(translator=FakeTranslator(delay=0.05),
-                        translator_overrides=[Parameter("queue_size", value=5)])
-    ids = [s.client.send(f"echo {k}") for k in range(40)]
-    got = s.client.wait_all(ids, timeout=20)
+    gate = threading.Event()  # the first translation holds until all 40 commands are in
+    s = session_factory(translator=FakeTranslator(gate=gate), translator_overrides=[Parameter("queue_size", value=5)])
+    try:
+        ids = [s.client.send(f"echo {k}") for k in range(40)]
+        assert wait_until(lambda: s.translator_node.counts["received"] == 40)
+    finally:
+        gate.set()
+    got = s.client.wait_all(ids, timeout=2 * WAIT_S)
     statuses = [got[i].translation["status"] if got[i].translation else None for i in ids]
     assert None not in statuses
     busy = [i for i in ids if got[i].translation["status"] == "error"]
@@ -121,9 +123,9 @@ def test_late_planner_receives_the_last_formula(session_factory):
     t = session_factory(nodes=("translator",))
     first = t.client.send("go to the blue room")
     last = t.client.send("go to the red room")
-    assert t.client.wait(last, 5, plan=False).translation["status"] == "ok"
+    assert t.client.wait(last, WAIT_S, plan=False).translation["status"] == "ok"
     p = session_factory(nodes=("planner",))  # started after the translator published
-    a = p.client.wait(last, 10)
+    a = p.client.wait(last, WAIT_S)
     assert a.status and a.status["id"] == last and a.status["status"] == "optimal"
     assert a.path is not None
     assert first not in p.client.answers or p.client.answers[first].status is None
@@ -135,7 +137,7 @@ def test_resent_id_is_answered_once(session_factory):
     s = session_factory(translator=tr)
     for _ in range(3):
         s.client.send_raw(json.dumps({"id": "same", "command": "go to the red room"}))
-    a = s.client.wait("same", 5)
-    time.sleep(0.5)
+    a = s.client.wait("same", WAIT_S)
+    counts = s.translator_node.counts
+    assert wait_until(lambda: counts["resent"] + counts["replayed"] == 2), counts  # the other two, not translated
     assert a.translation["status"] == "ok" and tr.calls == 1
-    assert s.translator_node.counts["resent"] + s.translator_node.counts["replayed"] == 2

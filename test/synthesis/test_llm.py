@@ -112,8 +112,9 @@ def test_malformed_reply_is_an_error_and_not_cached(endpoint, tmp_path):
 
 
 def test_timeout_is_retried_then_reported(endpoint, tmp_path):
-    endpoint.script = [("sleep", 1.0, GOOD), (200, GOOD)]
-    para, sleeps = _client(endpoint, tmp_path, timeout_s=0.2, max_retries=2)
+    # the held reply comes after the 2 s timeout whatever the load; the retry's, well within it
+    endpoint.script = [("sleep", 4.0, GOOD), (200, GOOD)]
+    para, sleeps = _client(endpoint, tmp_path, timeout_s=2.0, max_retries=2)
     assert len(para.paraphrase("go to the blue room", F, 10)) == 10
     assert para.requests == 2 and sleeps == [0.01]
 

@@ -68,3 +68,15 @@ def test_rerun_off_does_not_block_an_explicit_file(tmp_path, monkeypatch):
 def test_needs_a_target(tmp_path):
     with pytest.raises(ValueError):
         PlanRecording(load_world("drone"), None)
+
+
+def test_one_blueprint_with_the_monitor_panel_for_live_streams():
+    from nl2ltl_ros.viz.rerun_viz import blueprint
+
+    def panels(bp):
+        view3d, texts = bp.root_container.contents
+        return view3d.origin, [(p.name, p.origin) for p in texts.contents], texts.row_shares
+
+    offline = [("Status", "status"), ("Command", "command"), ("Log", "log")]
+    assert panels(blueprint()) == ("world", offline, [2, 2, 3])
+    assert panels(blueprint(monitor=True)) == ("world", [("Monitor", "monitor"), *offline], [1, 2, 2, 3])
