@@ -21,7 +21,8 @@ demo: setup
 	$(BIN)/nl2ltl-ros demo
 
 test: setup
-	$(BIN)/python -m pytest
+	@# pytest's exit code 5 means it collected no tests: say so, and fail like any other failure
+	$(BIN)/python -m pytest || { rc=$$?; [ $$rc -ne 5 ] || echo "make test: pytest collected no tests; that is a failure" >&2; exit $$rc; }
 
 clean:
 	rm -rf $(VENV) build *.egg-info .pytest_cache .hypothesis
