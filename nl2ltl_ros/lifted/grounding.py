@@ -18,7 +18,7 @@ from typing import Mapping, Optional
 
 from ..domain import Domain
 from ..ltl.ast import Atom, Formula, atoms, substitute
-from .lexicon import BREAKERS, COLOURS, ORDINALS, STOPWORDS, Lexicon, tokens
+from .lexicon import BREAKERS, COLOURS, NEGATION, ORDINALS, STOPWORDS, Lexicon, norm, tokens
 from .patterns import MAX_REFERENCES, PLACEHOLDERS
 
 #: the best AP must beat the runner-up by this much to be chosen
@@ -46,6 +46,7 @@ class Mention:
     text: str
     status: str                  # grounded | ambiguous | unknown
     candidates: tuple[str, ...]  # APs, best first (one when grounded)
+    negated: bool = False        # "the room that is not yellow": the complement of the AP named
 
     @property
     def ap(self) -> Optional[str]:
@@ -126,15 +127,19 @@ def _resolve(scores: dict[str, float]) -> tuple[str, tuple[str, ...]]:
     return ("grounded", close[:1]) if len(close) == 1 else ("ambiguous", close)
 
 
-def _merge(toks, runs, lex) -> list[tuple[int, int]]:
+def _merge(toks, runs, lex) -> tuple[list[tuple[int, int]], set[tuple[int, int]]]:
     """Join a run that names nothing on its own with a close neighbour when together
-    they name one AP ("the chair" + "the blue room" → the blue room with the chair)."""
-    out = list(runs)
+    they name one AP ("the chair" + "the blue room" → the blue room with the chair).
+    A negation between them that no RE of the domain has ("the room that is not
+    yellow") makes the joined span a *negated* mention (returned in the set): the
+    complement of the AP, written "not <placeholder>" in the lifted command."""
+    out, negated = list(runs), set()
     i = 0
     while i + 1 < len(out):
         a, b = out[i], out[i + 1]
         gap = toks[a[1]:b[0]]
         joined = (a[0], b[1])
+        negation = any(norm(t) == NEGATION for t in gap) and NEGATION not in lex.vocabulary
         if len(gap) <= MAX_GAP + 1 and not any(t in BREAKERS for t in gap):
             sa, _ = _resolve(lex.score(_words(toks, a, lex)))
             sb, _ = _resolve(lex.score(_words(toks, b, lex)))
@@ -144,9 +149,11 @@ def _merge(toks, runs, lex) -> list[tuple[int, int]]:
             exact = sj == "grounded" and any(words <= r for r in lex.expressions[cj[0]])
             if exact and (sa != "grounded" or sb != "grounded"):
                 out[i : i + 2] = [joined]
+                if negation:
+                    negated.add(joined)
                 continue
         i += 1
-    return out
+    return out, negated
 
 
 def find_mentions(text: str, domain: Domain) -> tuple[list[str], list[Mention]]:
@@ -154,7 +161,9 @@ def find_mentions(text: str, domain: Domain) -> tuple[list[str], list[Mention]]:
     lex = lexicon(domain)
     toks = tokens(text)
     mentions = []
-    for span in _merge(toks, _runs(toks, lex), lex):
+    spans, negated = _merge(toks, _runs(toks, lex), lex)
+    for span in spans:
+        neg = span in negated
         while span[1] - span[0] > 1 and lex.spell(toks[span[1] - 1]) in ORDINALS:  # "… the yellow room first"
             span = (span[0], span[1] - 1)
         words = _words(toks, span, lex)
@@ -165,7 +174,10 @@ def find_mentions(text: str, domain: Domain) -> tuple[list[str], list[Mention]]:
         before = toks[start - 1] if start > 0 else ""
         if before in COLOURS and before not in lex.vocabulary:  # "the purple room" where none is purple
             start, status = start - 1, "unknown"
-        mentions.append(Mention(start, span[1], " ".join(toks[start:span[1]]), status, cands))
+        after = toks[span[1]] if span[1] < len(toks) else ""
+        if status == "ambiguous" and after in COLOURS and after not in lex.vocabulary:
+            span = (span[0], span[1] + 1)  # "cubes that are not orange": the colour decides, by similarity
+        mentions.append(Mention(start, span[1], " ".join(toks[start:span[1]]), status, cands, neg))
     covered = {i for m in mentions for i in range(m.start, m.end)}
     for i, t in enumerate(toks):  # place nouns outside every mention: "go to the garage"
         if t in PLACE_NOUNS and i not in covered and lex.spell(t) not in lex.vocabulary:
@@ -175,7 +187,42 @@ def find_mentions(text: str, domain: Domain) -> tuple[list[str], list[Mention]]:
                 start -= 1
             mentions.append(Mention(start, i + 1, " ".join(toks[start:i + 1]), "unknown", ()))
     mentions.sort(key=lambda m: m.start)
-    return toks, mentions
+    return toks, _in_context(toks, mentions, lex)
+
+
+def _in_context(toks, mentions: list[Mention], lex: Lexicon) -> list[Mention]:
+    """Read mentions against each other, as a listener does:
+
+    * an object that several APs carry ("the chair": the blue / green room with the chair)
+      and a place mentioned with it that picks one of them ("… to the green room") are one
+      reference, the place's: it takes that AP and the object stays plain words;
+    * a one-word kind ("blocks") grounded on its own, and a mention of a narrower AP that
+      contains the word ("the blocks that are not red"), are the same thing: both take the
+      narrower AP (one placeholder)."""
+    words = {(m.start, m.end): _words(toks, (m.start, m.end), lex) for m in mentions}
+    out = list(mentions)
+    for m in mentions:
+        if m.status != "ambiguous" or m not in out:
+            continue
+        later = [n for n in out if n.start > m.start] + [n for n in reversed(out) if n.start < m.start]
+        for n in later:
+            if n.status != "grounded":
+                continue
+            both = words[m.start, m.end] | words[n.start, n.end]
+            fits = [c for c in m.candidates if any(both <= r for r in lex.expressions[c])]
+            if len(fits) == 1:
+                out[out.index(n)] = replace(n, candidates=(fits[0],))
+                out.remove(m)
+                break
+    for i, m in enumerate(out):
+        w = words[m.start, m.end]
+        if m.status != "grounded" or m.negated or len(w) != 1:
+            continue
+        wider = [n for n in out if n.status == "grounded" and n.ap != m.ap
+                 and any(w < r for r in lex.expressions[n.ap]) and words[n.start, n.end] - w]
+        if len({n.ap for n in wider}) == 1:
+            out[i] = replace(m, candidates=(wider[0].ap,))
+    return out
 
 
 def lift(text: str, domain: Domain) -> LiftedCommand:
@@ -209,7 +256,7 @@ def lift_with_readings(text: str, domain: Domain, options: Mapping[str, list[str
             by_key[key] = ph
             mapping[ph] = reading[0]
             readings.append(reading)
-        out.append(by_key[key])
+        out.extend([NEGATION, by_key[key]] if m.negated else [by_key[key]])
     out.extend(toks[i:])
     # a problem's candidates are the readings it was given (e.g. ranked by sentence similarity)
     problems = tuple(replace(m, candidates=tuple(options.get(m.text) or m.candidates))

@@ -27,7 +27,12 @@ ORDINAL_DIGITS = {"1st": "first", "2nd": "second", "3rd": "third", "4th": "fourt
 ORDINALS = frozenset("first second third fourth fifth last next".split())
 #: words that refer to the same kind of thing (first entry is the folded form)
 FOLD = {"block": "cube", "object": "cube", "item": "cube", "piece": "cube", "box": "box",
-        "coloured": "colored", "colour": "color", "grey": "gray"}
+        "coloured": "colored", "colour": "color", "grey": "gray",
+        # every way of excluding a kind is one word, so "non red cubes", "cubes that are not red"
+        # and "all cubes except the red ones" share it (see NEGATION)
+        "non": "not", "except": "not", "excluding": "not", "besides": "not"}
+#: the one matching form of a negation inside a referring expression
+NEGATION = "not"
 #: never content: articles, prepositions, quantifiers, fillers inside REs
 STOPWORDS = frozenset("""the a an to of with into in on at that this is are be which who its
     painted colored color marked called named labelled labeled any all every each some
@@ -43,12 +48,16 @@ COLOURS = frozenset("""red green blue yellow orange purple pink black white brow
 
 
 _POSSESSIVE = re.compile(r"'s\b")
+#: multi-word exclusions, read as "except" ("all but the red cubes" is not a breaker's "but")
+_EXCLUDING = re.compile(r"\b(all|any|every|everything|anything|anywhere) but\b|\bother than\b|\bapart from\b"
+                        r"|\bexcept for\b")
 _NEGATED = re.compile(r"\b(is|are|do|does|was|were|has|have)n ?'? ?t\b")
 
 
 def tokens(text: str) -> list[str]:
     """Lower-cased word and punctuation tokens; "isn't" / "isn t" become "is not"."""
     text = _POSSESSIVE.sub("", _NEGATED.sub(r"\1 not", text.lower()))
+    text = _EXCLUDING.sub(lambda m: f"{m.group(1)} except" if m.group(1) else "except", text)
     return TOKEN.findall(text)
 
 

@@ -56,11 +56,13 @@ class MiniLMEmbedder:
             hit = self._cache[id(domain)] = (domain, owners, self.embed(texts))
         return hit[1], hit[2]
 
-    def nearest(self, text: str, domain: Domain, k: int = 3) -> list[tuple[str, float]]:
-        """The ``k`` APs most similar to ``text``: (name, cosine), best first."""
+    def nearest(self, text: str, domain: Domain, k: int = 3, among=None) -> list[tuple[str, float]]:
+        """The ``k`` APs most similar to ``text`` (of ``among`` only, when given): (name, cosine),
+        best first."""
         owners, table = self._domain_table(domain)
         sims = (table @ self.embed([text])[0]).tolist()
         best: dict[str, float] = {}
         for ap, s in zip(owners, sims):
-            best[ap] = max(best.get(ap, -1.0), s)
+            if among is None or ap in among:
+                best[ap] = max(best.get(ap, -1.0), s)
         return sorted(best.items(), key=lambda x: -x[1])[:k]

@@ -177,12 +177,28 @@ class LiftedTranslator:
         if not cmd.problems:
             return cmd, [[cmd.mapping[p]] for p in PLACEHOLDERS[: cmd.references]]
         options = {}
+        # an unknown place beside known ones ("through the door to the blue room") is left out of
+        # the best guess; the question still names it.  Alone, it is read as its nearest APs.
+        named = any(m.status != "unknown" for m in cmd.mentions)
         for m in cmd.problems:
             cands = list(m.candidates)
-            if m.status == "unknown" and self.embedder is not None:
-                cands = [ap for ap, _ in self.embedder.nearest(m.text, self.domain, k=3)]
+            if self.embedder is not None and m.status == "ambiguous":
+                cands = [ap for ap, _ in self.embedder.nearest(m.text, self.domain, k=len(cands), among=set(cands))]
+            elif m.status == "unknown":
+                if named:
+                    continue
+                if self.embedder is not None:
+                    cands = [ap for ap, _ in self.embedder.nearest(m.text, self.domain, k=3)]
             options[m.text] = cands or list(self.domain.atom_names[:3])
-        return lift_with_readings(text, self.domain, options)
+        lifted, readings = lift_with_readings(text, self.domain, options)
+        # every problem stays in the question, with the candidates it was given or found
+        problems = tuple(replace(m, candidates=tuple(options.get(m.text) or self._nearest(m))) for m in cmd.problems)
+        return replace(lifted, problems=problems), readings
+
+    def _nearest(self, m) -> tuple:
+        if self.embedder is None or m.status != "unknown":
+            return tuple(m.candidates)
+        return tuple(ap for ap, _ in self.embedder.nearest(m.text, self.domain, k=3))
 
     def _ground(self, natural: str, r: TranslationResult, cmd: LiftedCommand,
                 readings: list[list[str]]) -> TranslationResult:

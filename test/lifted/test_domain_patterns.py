@@ -32,3 +32,18 @@ def test_no_structure_for_k_falls_back_to_the_library():
     allowed = allowed_lifted(load_domain("drone"), 3)
     assert not allowed.from_domain
     assert set(allowed.formulas) == set(lifted_domain(3).formulas)
+
+
+def test_refinements_map_the_library_reading_onto_the_domain_convention():
+    from nl2ltl_ros.lifted.domain_patterns import refinements
+
+    cleanup = allowed_lifted(load_domain("cleanup"), 2).formulas
+    # drone's "go to a without b" is cleanup's F a & G !b, never the sequence
+    assert refinements(parse_infix("F(alpha & !bravo)"), cleanup) == [parse_infix("F alpha & G !bravo")]
+    # an allowed formula refines itself (equivalent first)
+    seq = parse_infix("F(alpha & F bravo)")
+    assert refinements(seq, cleanup) == [seq]
+    # unordered visits are refined by both orders of the sequence; nothing refines a patrol
+    both = set(refinements(parse_infix("F alpha & F bravo"), cleanup))
+    assert both == {seq, parse_infix("F(bravo & F alpha)")}
+    assert refinements(parse_infix("G F alpha & G F bravo"), cleanup) == []
