@@ -107,3 +107,40 @@ def test_an_ordinal_alone_is_an_adverb_not_a_reference():
     cmd = lift("first go to landmark two , then the yellow room first", load_domain("drone"))
     assert dict(cmd.mapping) == {"alpha": "landmark_2", "bravo": "yellow_room"} and not cmd.problems
     assert dict(lift("go to the onest floor", load_domain("drone")).mapping) == {"alpha": "first_floor"}
+
+
+def test_a_negated_reference_is_the_complement_of_the_ap_it_names():
+    cleanup = load_domain("cleanup")
+    cmd = lift("go through the room that isn't yellow to get to the green room", cleanup)
+    assert cmd.text == "go through not alpha to get to bravo"
+    assert dict(cmd.mapping) == {"alpha": "yellow_room", "bravo": "green_room"} and not cmd.problems
+    # a domain whose own REs say "not" (pick's non red cubes) grounds the whole phrase to that AP
+    pick = load_domain("pick")
+    for said in ("all but the red cubes", "every block other than the red ones", "the blocks except for the red ones"):
+        assert dict(lift(f"pick up {said}", pick).mapping) == {"alpha": "non_red_cubes"}, said
+
+
+def test_an_object_takes_the_place_it_goes_with():
+    cleanup = load_domain("cleanup")
+    cmd = lift("go to the red room , get the chair and then go back to the blue room", cleanup)
+    assert dict(cmd.mapping) == {"alpha": "red_room", "bravo": "blue_room_with_chair"} and not cmd.problems
+    assert "chair" in cmd.text  # the object stays words; the place is the reference
+    # without a place that picks one, the object is still ambiguous
+    (problem,) = lift("go to the red room and get the chair", cleanup).problems
+    assert set(problem.candidates) == {"blue_room_with_chair", "green_room_with_chair"}
+
+
+def test_a_kind_and_its_narrower_mention_are_one_reference():
+    cmd = lift("scan for blocks and pick up all but the red ones", load_domain("pick"))
+    assert dict(cmd.mapping) == {"alpha": "scan", "bravo": "non_red_cubes"}
+    assert cmd.text.split().count("bravo") == 2
+    # two different places of one kind stay two references
+    drone = load_domain("drone")
+    assert dict(lift("go to the blue room then the green room", drone).mapping) == {
+        "alpha": "blue_room", "bravo": "green_room"}
+
+
+def test_an_unknown_colour_after_an_ambiguous_mention_is_part_of_it():
+    (problem,) = lift("pick up any block that is not pink", load_domain("pick")).problems
+    assert problem.status == "ambiguous" and problem.text.endswith("pink")
+    assert set(problem.candidates) == {"non_red_cubes", "non_blue_cubes", "non_yellow_cubes", "non_green_cubes"}

@@ -68,6 +68,12 @@ def test_unknown_reference_is_clarify_over_domain_aps_only(translator):
     assert all(atoms(c.formula) <= set(translator.domain.atom_names) for c in r.candidates)
 
 
+def test_an_unknown_place_beside_a_known_one_is_asked_about_not_guessed(translator):
+    r = translator.translate("go through the garage to the sink")
+    assert r.status is TranslationStatus.CLARIFY and "garage" in r.error
+    assert atoms(r.formula) == {"sink"}  # the best guess names only what the domain has
+
+
 def test_a_command_naming_nothing_is_an_error_not_a_guess(translator):
     r = translator.translate("hello there")
     assert r.status is TranslationStatus.ERROR and r.formula is None
