@@ -31,10 +31,13 @@ from ..ltl.infix import parse_infix, print_infix
 from .config import PlannerConfig
 from .dynamics import DOUBLE_INTEGRATOR, POS, VEL, start_state
 from .precheck import unsatisfiable_reason
-from .refine import coarse_config, restrict_to_schedule
+from .refine import coarse_config, resample, restrict_to_schedule
 from .results import ErrorKind, PlanResult, PlanStatus, Timing
 from .verify import verify_plan
 from .world import World, load_world
+
+
+COARSE_RETRY = 2.5  # a coarse plan with no incumbent in its share gets this many times the share once more
 
 
 class PlanError(Exception):
@@ -146,11 +149,18 @@ class Planner:
         for ccfg in self._coarse_configs(cfg, formula):
             with timing.stage("coarse"):
                 coarse = Planner(ccfg, self.world, self.dynamics).plan(formula, start=x0)
+                if coarse.status is PlanStatus.TIMEOUT and time.perf_counter() < deadline:
+                    # no incumbent in the short share (a loaded machine): once more with the long one
+                    longer = ccfg.replace(time_limit=ccfg.time_limit * COARSE_RETRY)
+                    coarse = Planner(longer, self.world, self.dynamics).plan(formula, start=x0)
             if not coarse.ok:
                 note = f" (coarse plan: {coarse.status.value})"
                 continue
             hover = coarse.loop_index == ccfg.horizon - 1
             share = min(deadline, time.perf_counter() + cfg.refine_time_share * cfg.time_limit)
+            best = self._seed(formula, cfg, x0, hover, coarse, share, timing)
+            if best is not None:
+                return _Attempt(self._improve(formula, cfg, x0, hover, best, share, timing), hover, refined=True)
             out = self._solve(formula, cfg, x0, hover, share, timing, coarse)
             if out.outcome in (Outcome.OPTIMAL, Outcome.FEASIBLE, Outcome.BUILD_FAILED):
                 return _Attempt(out, hover, refined=out.outcome is not Outcome.BUILD_FAILED)
@@ -162,6 +172,56 @@ class Planner:
             if out.outcome is not Outcome.INFEASIBLE:
                 break
         return _Attempt(out, hover, note=note)
+
+    def _seed(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, coarse: PlanResult,
+              deadline: float, timing: Timing):
+        """The best fine plan near ``coarse`` that costs almost no search, or None: the coarse plan
+        resampled to the fine steps (:func:`~.refine.resample`, kept when the fine verifier accepts
+        it), then the fine MILP held to that plan's schedule step by step (window 0), which
+        re-optimises the trajectory with the finer steps."""
+        from .solve import Outcome, SolveOutcome
+
+        plan = resample(coarse, cfg, self.dynamics)
+        if plan is None:
+            return None
+        states, inputs, loop = plan
+        with timing.stage("verify"):
+            if verify_plan(formula, self.world, cfg, states, inputs, loop, x0, self.dynamics):
+                return None
+        lam = np.zeros(cfg.horizon)
+        lam[loop] = 1.0
+        seed = SolveOutcome(Outcome.FEASIBLE, "the coarse plan, resampled", 0.0, states.T.copy(), inputs.T.copy(),
+                            lam, float(np.abs(inputs).sum() * cfg.dt), sizes=dict(num_binaries=coarse.num_binaries,
+                            num_variables=coarse.num_variables, num_constraints=coarse.num_constraints))
+        fine = PlanResult(PlanStatus.FEASIBLE, "", states=states, inputs=inputs, loop_index=loop, horizon=cfg.horizon)
+        snap = self._solve(formula, cfg, x0, hover, deadline, timing, fine, width=0)
+        if snap.outcome in (Outcome.OPTIMAL, Outcome.FEASIBLE) and snap.objective < seed.objective:
+            return snap
+        return seed
+
+    def _improve(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, best, deadline: float,
+                 timing: Timing):
+        """Local search: the fine MILP within ``refine_window`` steps of the best plan's schedule,
+        again around each better plan, until one is certified, none is better, or ``deadline``."""
+        from .solve import Outcome
+
+        while not self._certified(formula, cfg, x0, hover, best) and time.perf_counter() < deadline:
+            out = self._solve(formula, cfg, x0, hover, deadline, timing, self._as_plan(best, cfg),
+                              width=cfg.refine_window)
+            if out.outcome not in (Outcome.OPTIMAL, Outcome.FEASIBLE) or out.objective >= best.objective * (1 - 1e-3):
+                break
+            best = out
+        return best
+
+    @staticmethod
+    def _as_plan(out, cfg: PlannerConfig) -> PlanResult:
+        """A solve outcome as the (fine) plan whose schedule the next windowed MILP follows."""
+        return PlanResult(PlanStatus.FEASIBLE, "", states=out.X.T, inputs=out.U.T,
+                          loop_index=int(np.argmax(out.lam)), horizon=cfg.horizon)
+
+    def _certified(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, out) -> bool:
+        return self._certify(out.objective, self._lower_bound(formula, cfg, x0, hover, out), cfg)[0] \
+            is PlanStatus.OPTIMAL
 
     def _coarse_configs(self, cfg: PlannerConfig, formula: Formula) -> list:
         """The coarse plans to try in turn: ``coarse_factor``, and with obstacles also half of it,
@@ -178,7 +238,7 @@ class Planner:
         return out
 
     def _solve(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, deadline: float,
-               timing: Timing, coarse: Optional[PlanResult] = None):
+               timing: Timing, coarse: Optional[PlanResult] = None, width: Optional[int] = None):
         """Build and solve one MILP (restricted to ``coarse``'s schedule when given) → SolveOutcome."""
         from .encoding import build  # casadi only from here on
         from .solve import Outcome, SolveOutcome, solve
@@ -189,7 +249,7 @@ class Planner:
             with timing.stage("build"):
                 model = build(formula, self.world, cfg, x0, hover=hover, dynamics=self.dynamics)
                 if coarse is not None:
-                    restrict_to_schedule(model, coarse, self.world, cfg)
+                    restrict_to_schedule(model, coarse, self.world, cfg, width)
         except Exception as e:  # noqa: BLE001
             return SolveOutcome(Outcome.BUILD_FAILED, f"could not build the MILP: {e}", 0.0)
         sizes = dict(num_binaries=model.num_binaries, num_variables=int(model.opti.nx),

@@ -66,6 +66,24 @@ def coarse_config(cfg: PlannerConfig, formula: Formula) -> Optional[PlannerConfi
                        time_limit=max(cfg.time_limit * cfg.coarse_time_share, 0.1))
 
 
+def resample(coarse: PlanResult, cfg: PlannerConfig, dynamics) -> Optional[tuple[np.ndarray, np.ndarray, int]]:
+    """The coarse plan as a fine one: ``(states (T+1, 12), inputs (T, 6), loop)``, or None when
+    ``T`` is not a multiple of the coarse horizon.
+
+    Each coarse input is held for ``ρ = T / T_c`` fine steps; under the exact zero-order hold
+    that is the same continuous path with the same L1 effort, so a verified coarse plan is
+    (after the fine verifier agrees) a fine plan at no solver cost.  The loop starts at fine
+    step ``ρ·l_c``; a hovering coarse plan (its last step at rest) hovers at ``T - 1``."""
+    T, Tc = int(cfg.horizon), int(coarse.horizon)
+    if Tc <= 0 or T % Tc or np.asarray(coarse.inputs).shape[0] != Tc:
+        return None
+    rho = T // Tc
+    inputs = np.repeat(np.asarray(coarse.inputs, float), rho, axis=0)
+    states = dynamics.rollout(np.asarray(coarse.states, float)[0], inputs, cfg.dt)
+    loop = T - 1 if coarse.loop_index == Tc - 1 else rho * int(coarse.loop_index)
+    return states, inputs, loop
+
+
 def _windows(flags: np.ndarray, T: int, rho: float, width: int) -> np.ndarray:
     """flags (T_c, …) of coarse knots → (…, T) fine allowances: 1 where a flagged knot is within ±width."""
     out = np.zeros(flags.shape[1:] + (T,))
@@ -76,12 +94,16 @@ def _windows(flags: np.ndarray, T: int, rho: float, width: int) -> np.ndarray:
     return out
 
 
-def restrict_to_schedule(model: "Model", coarse: PlanResult, world: World, cfg: PlannerConfig) -> None:
-    """Add the window constraints of the module docstring to ``model``."""
+def restrict_to_schedule(model: "Model", coarse: PlanResult, world: World, cfg: PlannerConfig,
+                         width: Optional[int] = None) -> None:
+    """Add the window constraints of the module docstring to ``model`` (``width``: the window's
+    half-width in fine steps, default ``ρ``; 0 keeps each fine step to what ``coarse`` did there,
+    for a plan already at the fine steps)."""
     import casadi as ca
 
     T, Tc = int(cfg.horizon), int(coarse.horizon)
-    rho, width = T / Tc, max(1, int(round(T / Tc)))
+    rho = T / Tc
+    width = max(1, int(round(rho))) if width is None else int(width)
     P = np.asarray(coarse.states)[:Tc, :3]  # the coarse trace positions (knots 0..T_c-1)
     o = model.opti
     for name, z in (model.knot_atoms or {}).items():

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from nl2ltl_ros.ltl.infix import parse_infix
 from nl2ltl_ros.planning import Planner, PlanStatus
 from nl2ltl_ros.planning import planner as planner_module
-from nl2ltl_ros.planning.refine import coarse_config
+from nl2ltl_ros.planning.dynamics import DOUBLE_INTEGRATOR
+from nl2ltl_ros.planning.refine import coarse_config, resample
+from nl2ltl_ros.planning.verify import verify_plan
 
 from planning_helpers import corridor, small_config
 
@@ -38,14 +41,70 @@ def test_coarse_to_fine_plans_are_verified_and_near_the_optimum(text):
         assert "lower bound" in fast.reason
 
 
-def test_a_failed_shortcut_falls_back_to_the_full_milp(monkeypatch):
+def test_resample_keeps_the_coarse_path_and_effort():
+    """A coarse input held for rho fine steps is the same ZOH path: the fine plan verifies, costs
+    the same effort, and loops back at rho times the coarse loop (a hover stays a hover)."""
+    world = corridor()
+    cfg = small_config(horizon=24, dt=0.5, coarse_factor=4)
+    text = "F ( b & F ( a ) )"
+    coarse = Planner(coarse_config(cfg, parse_infix(text)), world).plan(text)
+    assert coarse.ok, coarse.reason
+    states, inputs, loop = resample(coarse, cfg, DOUBLE_INTEGRATOR)
+    assert states.shape == (25, 12) and inputs.shape == (24, 6)
+    assert np.allclose(states[::4], coarse.states, atol=1e-6)  # every 4th fine knot is a coarse knot
+    assert np.abs(inputs).sum() * cfg.dt == pytest.approx(coarse.objective, rel=1e-6)
+    assert loop == (cfg.horizon - 1 if coarse.loop_index == coarse.horizon - 1 else 4 * coarse.loop_index)
+    assert verify_plan(parse_infix(text), world, cfg, states, inputs, loop, states[0]) == []
+    assert resample(coarse, cfg.replace(horizon=26), DOUBLE_INTEGRATOR) is None  # 26 is not a multiple of 6
+
+
+def test_a_failed_fine_milp_keeps_the_resampled_coarse_plan(monkeypatch):
+    """When no fine MILP near the schedule has a plan, the resampled coarse plan is returned
+    (verified, a coarse-to-fine plan), not a timeout or a full MILP."""
     calls = []
 
-    def impossible(model, coarse, world, cfg):
+    def impossible(model, coarse, world, cfg, width=None):
+        calls.append(width)
+        model.opti.subject_to(model.X[0, 0] >= world.upper[0] + 1.0)  # no fine plan near this schedule
+
+    monkeypatch.setattr(planner_module, "restrict_to_schedule", impossible)
+    r = Planner(small_config(horizon=24, dt=0.5, coarse_factor=4, mip_gap=0.0), corridor()).plan("F ( b & F ( a ) )")
+    assert calls and calls[0] == 0  # the step-by-step snap first
+    assert r.ok and r.verified and "coarse-to-fine" in r.reason, r.reason
+
+
+def test_local_search_never_returns_worse_than_its_seed(monkeypatch):
+    """Each pass starts from the best plan so far and only a better plan replaces it."""
+    seeds, passes = [], []
+    real_seed, real_improve = Planner._seed, Planner._improve
+
+    def seed(self, *a, **kw):
+        out = real_seed(self, *a, **kw)
+        seeds.append(out.objective)
+        return out
+
+    def improve(self, formula, cfg, x0, hover, best, deadline, timing):
+        out = real_improve(self, formula, cfg, x0, hover, best, deadline, timing)
+        passes.append(out.objective)
+        return out
+
+    monkeypatch.setattr(Planner, "_seed", seed)
+    monkeypatch.setattr(Planner, "_improve", improve)
+    r = Planner(small_config(horizon=24, dt=0.5, coarse_factor=4, mip_gap=0.0), corridor()).plan("F a & F b")
+    assert r.ok and r.verified, r.reason
+    assert len(seeds) == len(passes) == 1 and passes[0] <= seeds[0] + 1e-9
+    assert r.objective == pytest.approx(passes[0])
+
+
+def test_without_a_resampled_plan_a_failed_shortcut_falls_back_to_the_full_milp(monkeypatch):
+    calls = []
+
+    def impossible(model, coarse, world, cfg, width=None):
         calls.append(coarse.horizon)
         model.opti.subject_to(model.X[0, 0] >= world.upper[0] + 1.0)  # no fine plan near this schedule
 
     monkeypatch.setattr(planner_module, "restrict_to_schedule", impossible)
+    monkeypatch.setattr(planner_module, "resample", lambda *a: None)
     r = Planner(small_config(horizon=24, dt=0.5, coarse_factor=4), corridor()).plan("F ( b & F ( a ) )")
     assert calls == [6]
     assert r.ok and r.verified and "coarse-to-fine" not in r.reason, r.reason
