@@ -178,6 +178,9 @@ def find_mentions(text: str, domain: Domain) -> tuple[list[str], list[Mention]]:
         if status == "ambiguous" and after in COLOURS and after not in lex.vocabulary:
             span = (span[0], span[1] + 1)  # "cubes that are not orange": the colour decides, by similarity
         mentions.append(Mention(start, span[1], " ".join(toks[start:span[1]]), status, cands, neg))
+    for lo, hi, ap in _complement_lists(toks, lex):  # "the yellow , green and blue cubes" = not red
+        mentions = [m for m in mentions if m.end <= lo or m.start >= hi]
+        mentions.append(Mention(lo, hi, " ".join(toks[lo:hi]), "grounded", (ap,)))
     covered = {i for m in mentions for i in range(m.start, m.end)}
     for i, t in enumerate(toks):  # place nouns outside every mention: "go to the garage"
         if t in PLACE_NOUNS and i not in covered and lex.spell(t) not in lex.vocabulary:
@@ -188,6 +191,49 @@ def find_mentions(text: str, domain: Domain) -> tuple[list[str], list[Mention]]:
             mentions.append(Mention(start, i + 1, " ".join(toks[start:i + 1]), "unknown", ()))
     mentions.sort(key=lambda m: m.start)
     return toks, _in_context(toks, mentions, lex)
+
+
+def _complement_lists(toks, lex: Lexicon) -> list[tuple[int, int, str]]:
+    """Spans listing colours that are all of a domain's excluded colours but one, with the
+    AP that excludes that one.  Where APs are complements ("any non red cubes", one per
+    colour), the colours those REs exclude are the whole range, so "the yellow, green and
+    blue blocks" is the set "non red cubes" names.  Nothing happens in other domains."""
+    owner: dict[str, set] = {}
+    for ap, sets in lex.expressions.items():
+        for r in sets:
+            if NEGATION in r:
+                for c in r & COLOURS:
+                    owner.setdefault(c, set()).add(ap)
+    if len(owner) < 3 or any(len(v) != 1 for v in owner.values()):
+        return []
+    out, i, n = [], 0, len(toks)
+    while i < n:
+        if lex.spell(toks[i]) not in owner:
+            i += 1
+            continue
+        lo, colours, j = i, [], i
+        while j < n:
+            w = lex.spell(toks[j])
+            if w in owner:
+                colours.append(w)
+                j += 1
+            elif toks[j] in (",", "and", "or") and j + 1 < n and lex.spell(toks[j + 1]) in owner:
+                j += 1
+            else:
+                break
+        missing = set(owner) - set(colours)
+        if len(colours) >= 2 and len(missing) == 1 and (j == n or lex.spell(toks[j]) != NEGATION):
+            hi = j
+            while hi < n and (toks[hi] in RUN_GAP or toks[hi] in ("colored", "colour", "color")):
+                hi += 1
+            if hi < n and lex.spell(toks[hi]) in lex.vocabulary and lex.spell(toks[hi]) not in owner:
+                hi += 1  # the head noun ("blocks")
+            else:
+                hi = j
+            (ap,) = owner[missing.pop()]
+            out.append((lo, hi, ap))
+        i = max(j, i + 1)
+    return out
 
 
 def _in_context(toks, mentions: list[Mention], lex: Lexicon) -> list[Mention]:

@@ -144,3 +144,13 @@ def test_an_unknown_colour_after_an_ambiguous_mention_is_part_of_it():
     (problem,) = lift("pick up any block that is not pink", load_domain("pick")).problems
     assert problem.status == "ambiguous" and problem.text.endswith("pink")
     assert set(problem.candidates) == {"non_red_cubes", "non_blue_cubes", "non_yellow_cubes", "non_green_cubes"}
+
+
+def test_a_list_of_all_colours_but_one_is_the_complement_ap():
+    pick = load_domain("pick")
+    cmd = lift("pick up the yellow , green and blue blocks while ignoring the red blocks", pick)
+    assert dict(cmd.mapping) == {"alpha": "non_red_cubes"} and not cmd.problems
+    # two of four colours are no complement: each stays its own reference
+    assert len(lift("pick up the red and blue cubes", pick).mapping) == 2
+    # a domain without complement APs never reads a colour list so
+    assert len(lift("go to the red or blue room then the green room", load_domain("cleanup")).mapping) == 3
