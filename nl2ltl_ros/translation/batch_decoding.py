@@ -29,27 +29,6 @@ def _encode(lean, tokenizer, texts: list[str], max_source_tokens: int, rows_per_
     return lean.start_batch(enc["input_ids"], enc["attention_mask"], rows_per_command)
 
 
-def _allowed_mask(constraint: TokenConstraint, prefixes: list[tuple], vocab: int, codec: LabelCodec) -> torch.Tensor:
-    """0 where a token may follow each prefix, −inf elsewhere (the searches' constraint step).
-    Allowed-token index tensors are cached per prefix on the constraint, so a step is one dict
-    lookup per row and one scatter."""
-    cache = constraint.__dict__.setdefault("_allowed_ids", {})
-    if len(cache) > 200_000:  # grammar decoding can reach many prefixes: bound the memory
-        cache.clear()
-    cols = []
-    for prefix in prefixes:
-        ids = cache.get(prefix)
-        if ids is None:
-            s = constraint.state_for(prefix)
-            allowed = sorted(constraint.allowed_next(s)) if s is not None else [codec.eos_id, codec.pad_id]
-            ids = cache[prefix] = torch.tensor(allowed, dtype=torch.long)
-        cols.append(ids)
-    rows = torch.repeat_interleave(torch.arange(len(prefixes)), torch.tensor([len(c) for c in cols]))
-    mask = torch.full((len(prefixes), vocab), float("-inf"))
-    mask[rows, torch.cat(cols)] = 0.0
-    return mask
-
-
 @torch.inference_mode()
 def greedy_batch(lean, tokenizer, codec: LabelCodec, texts: list[str], *, constraint: Optional[TokenConstraint],
                  max_new_tokens: int, max_source_tokens: int) -> list[Beams]:
@@ -75,7 +54,7 @@ def _greedy_rows(lean, state, n: int, codec: LabelCodec, constraint: Optional[To
     for _ in range(max_new_tokens):
         logp = lean.step(state, tokens)       # (rows, V)
         if constraint is not None:
-            logp = logp + _allowed_mask(constraint, [tuple(outs[c]) for c in live], logp.shape[1], codec)
+            logp = logp + constraint.allowed_mask([tuple(outs[c]) for c in live], logp.shape[1])
         picked = torch.argmax(logp, dim=1)
         keep = []
         for r, c in enumerate(live):
@@ -118,7 +97,7 @@ def beam_batch(lean, tokenizer, codec: LabelCodec, texts: list[str], *, constrai
         logp = lean.step(state, running[:, :, cur_len - 1].reshape(-1))  # (m·k, V)
         if constraint is not None:
             prefixes = [tuple(r) for r in running[:, :, 1:cur_len].reshape(m * k, -1).tolist()]
-            logp = logp + _allowed_mask(constraint, prefixes, logp.shape[1], codec)
+            logp = logp + constraint.allowed_mask(prefixes, logp.shape[1])
         vocab = logp.shape[1]
         total = (logp.view(m, k, vocab) + run_scores[:, :, None]).reshape(m, -1)
         top_scores, top_idx = torch.topk(total, 2 * k, dim=1)            # (m, 2k)

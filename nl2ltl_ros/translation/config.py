@@ -142,11 +142,12 @@ class TranslatorConfig:
     # ``generate`` (same beams and scores, about 1.6x faster); False forces ``generate``.
     lean_decoding: bool = field(default=True, metadata=meta(
         "The embedded model decodes without generate (same answers, faster)", read_only=True))
-    # The lean path in bfloat16 (AMX/AVX512-BF16 CPUs: the encoder's matmuls 3-5x faster).  Answers
-    # can differ from float32 in near ties; single and batched decoding stay identical to each other.
-    bf16: bool = field(default=False, metadata=meta(
-        "Lean decoding in bfloat16 (faster on CPUs with AMX; answers may differ from float32 in near ties)",
-        read_only=True))
+    # The lean path's arithmetic.  auto: bfloat16 on CPUs with AMX/AVX512-BF16 (oneDNN matmuls on
+    # packed weights, 2-5x faster than float32; on drone golden-dev 2 of 1,262 top answers differed
+    # from float32, both near ties below the clarify threshold), float32 elsewhere.
+    precision: str = field(default="auto", metadata=meta(
+        "Lean decoding arithmetic: auto (bfloat16 where the CPU has fast bfloat16, else float32), "
+        "float32, bfloat16", choices=["auto", "float32", "bfloat16"], read_only=True))
 
     def validate(self) -> "TranslatorConfig":
         DecodingMode(self.decoding)

@@ -84,6 +84,8 @@ class TokenConstraint:
         self._start = TokenState(start_words)
         self._allowed: dict[TokenState, frozenset] = {}
         self._by_prefix: dict[tuple, Optional[TokenState]] = {(): self._start}
+        self._mask_rows: dict = {}  # prefix -> its row of allowed_mask
+        self._mask_vocab = 0
 
     def start(self) -> TokenState:
         return self._start
@@ -155,6 +157,27 @@ class TokenConstraint:
                 state = None
         self._by_prefix[prefix] = state
         return state
+
+    def allowed_mask(self, prefixes: list, vocab: int):
+        """(len(prefixes), vocab) float tensor: 0 where a token may follow each generated token
+        prefix, −inf elsewhere; a prefix that left the language may only end (EOS or pad), as in
+        :meth:`prefix_allowed_tokens_fn`.  The lean searches add it to the step's log-probabilities.
+        Each prefix's mask row is cached, so a step is a dict lookup per row and one stack."""
+        import torch
+
+        if vocab != self._mask_vocab or len(self._mask_rows) * vocab > 50_000_000:  # bound the memory (~200 MB)
+            self._mask_rows, self._mask_vocab = {}, vocab
+        rows = []
+        for prefix in prefixes:
+            row = self._mask_rows.get(prefix)
+            if row is None:
+                s = self.state_for(prefix)
+                allowed = sorted(self.allowed_next(s)) if s is not None else [self.codec.eos_id, self.codec.pad_id]
+                row = torch.full((vocab,), float("-inf"))
+                row[allowed] = 0.0
+                self._mask_rows[prefix] = row
+            rows.append(row)
+        return torch.stack(rows)
 
     def prefix_allowed_tokens_fn(self, skip: int = 1) -> Callable:
         """For ``generate``: ``skip`` leading tokens (the decoder start) are ignored."""

@@ -112,12 +112,7 @@ def beam_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Opti
     while True:
         logp = lean.step(state, running[:, cur_len - 1])  # (k, V)
         if constraint is not None:
-            mask = torch.full_like(logp, float("-inf"))
-            for b in range(k):
-                s = constraint.state_for(tuple(running[b, 1:cur_len].tolist()))
-                allowed = list(constraint.allowed_next(s)) if s is not None else [codec.eos_id, codec.pad_id]
-                mask[b, allowed] = 0.0
-            logp = logp + mask
+            logp = logp + constraint.allowed_mask([tuple(r) for r in running[:, 1:cur_len].tolist()], logp.shape[1])
         vocab = logp.shape[1]
         top_scores, top_idx = torch.topk((logp + run_scores[:, None]).reshape(-1), 2 * k)
         parent, token = top_idx // vocab, top_idx % vocab

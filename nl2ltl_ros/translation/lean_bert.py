@@ -18,44 +18,101 @@ Formulation (per layer, post-LN, as in BERT)::
     c = LN(a + W_o' · Attn(W_q' a, W_k' h, W_v' h))      cross-attention (decoder)
     y = LN(c + W_2 · gelu(W_1 c))                         feed-forward
 
-with ``x`` of shape (B, n, H), the encoder states ``h`` of shape (1, S, H), and Attn
-the scaled dot-product over ``heads`` heads.  The decoder's self-attention
-keys/values grow by one row per step (causality comes free: only the past is
-cached).  ``test_lean_bert`` checks tokens and scores against ``generate``.
+with ``x`` of shape (B, n, H), the encoder states ``h`` of shape (N, S, H), and Attn
+the scaled dot-product over ``heads`` heads.  Keys and values are kept split by
+head, (B, heads, t, d), so a step does not re-split them.  The decoder's
+self-attention keys/values grow by one row per step (causality comes free: only
+the past is cached).  ``test_lean_bert`` checks tokens and scores against ``generate``.
+
+Precision: float32, or bfloat16 (see :func:`resolve_dtype`).  In bfloat16 every
+Linear runs as a oneDNN matmul on weights packed once at load
+(``_reorder_linear_weight``), with the GELU fused in: on a CPU with AMX this is
+2-5x faster than float32 at every batch size, where ``F.linear`` in bfloat16
+repacks the weights on each call and gains little for a few rows.
 """
 
 from __future__ import annotations
 
+import functools
+from pathlib import Path
 from typing import Optional
 
 import torch
 import torch.nn.functional as F
 
-
-def _lin(*modules) -> tuple[torch.Tensor, torch.Tensor]:
-    """One (weight, bias) for several Linear layers applied to the same input."""
-    return (torch.cat([m.weight for m in modules]).detach(), torch.cat([m.bias for m in modules]).detach())
+PRECISIONS = ("auto", "float32", "bfloat16")
 
 
-def _ln(m) -> tuple:
-    return (m.weight.detach(), m.bias.detach(), m.eps)
+@functools.lru_cache(maxsize=1)
+def _onednn_bf16() -> bool:
+    """True when oneDNN's packed bfloat16 linear works here (x86 torch builds with mkldnn)."""
+    try:
+        w = torch.ones(4, 4, dtype=torch.bfloat16)
+        y = torch.ops.mkldnn._linear_pointwise(torch.ones(2, 4, dtype=torch.bfloat16),
+                                               torch.ops.mkldnn._reorder_linear_weight(w, None), None, "none", [], "")
+        return bool(torch.backends.mkldnn.is_available()) and float(y[0, 0]) == 4.0
+    except (AttributeError, RuntimeError):
+        return False
+
+
+@functools.lru_cache(maxsize=1)
+def cpu_has_fast_bf16() -> bool:
+    """True on CPUs with bfloat16 matrix instructions (AMX or AVX512-BF16) and oneDNN to use them."""
+    try:
+        flags = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return False
+    return (" amx_bf16" in flags or " avx512_bf16" in flags) and _onednn_bf16()
+
+
+def resolve_dtype(precision: str) -> torch.dtype:
+    """``auto``: bfloat16 where :func:`cpu_has_fast_bf16` (measured on drone golden-dev: 2 of 1,262
+    top answers differ from float32, both near ties below the clarify threshold), else float32."""
+    if precision not in PRECISIONS:
+        raise ValueError(f"precision must be one of {PRECISIONS}, got {precision!r}")
+    if precision == "auto":
+        return torch.bfloat16 if cpu_has_fast_bf16() else torch.float32
+    return torch.bfloat16 if precision == "bfloat16" else torch.float32
+
+
+class _Dense:
+    """``x W^T + b`` (then GELU if ``gelu``) of one or several Linear layers applied to the same input."""
+
+    def __init__(self, modules, dtype: torch.dtype, gelu: bool = False):
+        self.w = torch.cat([m.weight for m in modules]).detach().to(dtype)
+        self.b = torch.cat([m.bias for m in modules]).detach().to(dtype)
+        self.gelu = gelu
+        self.packed = None
+        if dtype == torch.bfloat16 and _onednn_bf16():
+            self.packed = torch.ops.mkldnn._reorder_linear_weight(self.w, None)
+
+    def __call__(self, x: torch.Tensor) -> torch.Tensor:
+        if self.packed is not None:
+            return torch.ops.mkldnn._linear_pointwise(x, self.packed, self.b, "gelu" if self.gelu else "none", [],
+                                                      "none" if self.gelu else "")
+        y = F.linear(x, self.w, self.b)
+        return F.gelu(y) if self.gelu else y
+
+
+def _ln(m, dtype) -> tuple:
+    return (m.weight.detach().to(dtype), m.bias.detach().to(dtype), m.eps)
 
 
 class _Layer:
-    def __init__(self, layer, heads: int, cross: bool):
+    def __init__(self, layer, heads: int, cross: bool, dtype: torch.dtype):
         att = layer.attention
-        self.qkv = _lin(att.self.query, att.self.key, att.self.value)
-        self.o = _lin(att.output.dense)
-        self.ln1 = _ln(att.output.LayerNorm)
+        self.qkv = _Dense([att.self.query, att.self.key, att.self.value], dtype)
+        self.o = _Dense([att.output.dense], dtype)
+        self.ln1 = _ln(att.output.LayerNorm, dtype)
         if cross:
             ca = layer.crossattention
-            self.cq = _lin(ca.self.query)
-            self.ckv = _lin(ca.self.key, ca.self.value)
-            self.co = _lin(ca.output.dense)
-            self.ln2 = _ln(ca.output.LayerNorm)
-        self.ff1 = _lin(layer.intermediate.dense)
-        self.ff2 = _lin(layer.output.dense)
-        self.ln3 = _ln(layer.output.LayerNorm)
+            self.cq = _Dense([ca.self.query], dtype)
+            self.ckv = _Dense([ca.self.key, ca.self.value], dtype)
+            self.co = _Dense([ca.output.dense], dtype)
+            self.ln2 = _ln(ca.output.LayerNorm, dtype)
+        self.ff1 = _Dense([layer.intermediate.dense], dtype, gelu=True)
+        self.ff2 = _Dense([layer.output.dense], dtype)
+        self.ln3 = _ln(layer.output.LayerNorm, dtype)
         self.heads = heads
 
 
@@ -63,42 +120,27 @@ def _norm(x, ln):
     return F.layer_norm(x, x.shape[-1:], ln[0], ln[1], ln[2])
 
 
-def _attend(q, k, v, heads: int, mask: Optional[torch.Tensor] = None) -> torch.Tensor:
-    """q (B, n, H), k/v (B or 1, m, H) → (B, n, H); ``mask`` (B, 1, 1, m) is True at keys to attend to."""
-    b, n, hid = q.shape
-    d = hid // heads
-
-    def split(t):
-        t = t.view(t.shape[0], t.shape[1], heads, d).transpose(1, 2)
-        return t.expand(b, -1, -1, -1) if t.shape[0] != b else t
-
-    out = F.scaled_dot_product_attention(split(q), split(k), split(v), attn_mask=mask)
-    return out.transpose(1, 2).reshape(b, n, hid)
+def _split(t: torch.Tensor, heads: int) -> torch.Tensor:
+    """(B, n, H) → (B, heads, n, d)."""
+    b, n, hid = t.shape
+    return t.view(b, n, heads, hid // heads).transpose(1, 2)
 
 
-def _feed_forward(x, L: _Layer):
-    return _norm(x + F.linear(F.gelu(F.linear(x, *L.ff1)), *L.ff2), L.ln3)
+def _merge(t: torch.Tensor) -> torch.Tensor:
+    """(B, heads, n, d) → (B, n, H)."""
+    b, h, n, d = t.shape
+    return t.transpose(1, 2).reshape(b, n, h * d)
 
 
-def _emb(emb) -> tuple:
+def _emb(emb, dtype) -> tuple:
     """(word, position, token-type row 0, LayerNorm) of a BertEmbeddings module."""
-    return (emb.word_embeddings.weight.detach(), emb.position_embeddings.weight.detach(),
-            emb.token_type_embeddings.weight[0].detach(), _ln(emb.LayerNorm))
+    return (emb.word_embeddings.weight.detach().to(dtype), emb.position_embeddings.weight.detach().to(dtype),
+            emb.token_type_embeddings.weight[0].detach().to(dtype), _ln(emb.LayerNorm, dtype))
 
 
 def _embed(emb: tuple, ids: torch.Tensor, start: int) -> torch.Tensor:
     """ids (B, n) at positions start.. → (B, n, H)."""
-    pos = torch.arange(start, start + ids.shape[1])
-    return _norm(emb[0][ids] + emb[1][pos] + emb[2], emb[3])
-
-
-def _cast(obj, dtype):
-    """Every tensor in nested tuples/lists, in ``dtype`` (floats only; eps and indices stay)."""
-    if isinstance(obj, torch.Tensor):
-        return obj.to(dtype) if obj.is_floating_point() else obj
-    if isinstance(obj, (tuple, list)):
-        return type(obj)(_cast(x, dtype) for x in obj)
-    return obj
+    return _norm(emb[0][ids] + emb[1][start : start + ids.shape[1]] + emb[2], emb[3])
 
 
 class LeanBert2Bert:
@@ -107,20 +149,14 @@ class LeanBert2Bert:
 
     def __init__(self, model, dtype: torch.dtype = torch.float32):
         enc, dec = model.encoder, model.decoder
-        self._enc_emb, self._dec_emb = _emb(enc.embeddings), _emb(dec.bert.embeddings)
-        self._enc = [_Layer(l, enc.config.num_attention_heads, False) for l in enc.encoder.layer]
-        self._dec = [_Layer(l, dec.config.num_attention_heads, True) for l in dec.bert.encoder.layer]
-        head = dec.cls.predictions
-        self._t = _lin(head.transform.dense)
-        self._tln = _ln(head.transform.LayerNorm)
-        self._out = (head.decoder.weight.detach(), head.decoder.bias.detach())
         self.dtype = dtype
-        if dtype != torch.float32:  # bfloat16: AMX/AVX512-BF16 matmuls, ~3-5x faster on such CPUs
-            for name in ("_enc_emb", "_dec_emb", "_t", "_tln", "_out"):
-                setattr(self, name, _cast(getattr(self, name), dtype))
-            for L in self._enc + self._dec:
-                for k, v in vars(L).items():
-                    setattr(L, k, _cast(v, dtype))
+        self._enc_emb, self._dec_emb = _emb(enc.embeddings, dtype), _emb(dec.bert.embeddings, dtype)
+        self._enc = [_Layer(l, enc.config.num_attention_heads, False, dtype) for l in enc.encoder.layer]
+        self._dec = [_Layer(l, dec.config.num_attention_heads, True, dtype) for l in dec.bert.encoder.layer]
+        head = dec.cls.predictions
+        self._t = _Dense([head.transform.dense], dtype, gelu=True)
+        self._tln = _ln(head.transform.LayerNorm, dtype)
+        self._out = _Dense([head.decoder], dtype)
 
     @staticmethod
     def supports(model) -> bool:
@@ -139,20 +175,19 @@ class LeanBert2Bert:
         on_cpu = all(p.device.type == "cpu" for p in model.parameters())  # its index tensors are made on the CPU
         return bool(model.config.decoder.add_cross_attention) and not model.training and on_cpu
 
-    def _encode(self, input_ids: torch.Tensor, mask: Optional[torch.Tensor]) -> torch.Tensor:
+    def _encode(self, input_ids: torch.Tensor, mask: Optional[torch.Tensor]) -> list:
+        """Each decoder layer's cross-attention keys and values (N, heads, S, d) of the commands."""
         x = _embed(self._enc_emb, input_ids, 0)
         for L in self._enc:
-            q, k, v = F.linear(x, *L.qkv).chunk(3, dim=-1)
-            x = _norm(x + F.linear(_attend(q, k, v, L.heads, mask), *L.o), L.ln1)
-            x = _feed_forward(x, L)
-        return x
+            q, k, v = (_split(t, L.heads) for t in L.qkv(x).chunk(3, dim=-1))
+            x = _norm(x + L.o(_merge(F.scaled_dot_product_attention(q, k, v, attn_mask=mask))), L.ln1)
+            x = _norm(x + L.ff2(L.ff1(x)), L.ln3)
+        return [tuple(_split(t, L.heads).contiguous() for t in L.ckv(x).chunk(2, dim=-1)) for L in self._dec]
 
     @torch.inference_mode()
     def start(self, input_ids: torch.Tensor) -> "LeanDecodingState":
         """Encode one unpadded command, input_ids of shape (n,)."""
-        x = self._encode(input_ids[None, :], None)
-        cross = [F.linear(x, *L.ckv).chunk(2, dim=-1) for L in self._dec]
-        return LeanDecodingState(cross)
+        return LeanDecodingState(self._encode(input_ids[None, :], None))
 
     @torch.inference_mode()
     def start_batch(self, input_ids: torch.Tensor, attention_mask: torch.Tensor, rows_per_command: int = 1
@@ -160,32 +195,30 @@ class LeanBert2Bert:
         """Encode N padded commands (N, S) at once; the decoder then runs ``rows_per_command``
         rows per command, command-major (rows n·k … n·k + k − 1 belong to command n)."""
         keep = attention_mask.bool()[:, None, None, :]  # (N, 1, 1, S)
-        x = self._encode(input_ids, keep)
-        cross = [F.linear(x, *L.ckv).chunk(2, dim=-1) for L in self._dec]  # per command, not per row
-        return LeanDecodingState(cross, keep, rows_per_command)
+        return LeanDecodingState(self._encode(input_ids, keep), keep, rows_per_command)  # per command, not per row
 
     @torch.inference_mode()
     def step(self, state: "LeanDecodingState", tokens: torch.Tensor) -> torch.Tensor:
         """Feed ``tokens (B,)`` at the next position; log-probabilities (B, vocab) of what follows."""
-        x = _embed(self._dec_emb, tokens[:, None], state.length)
+        x = _embed(self._dec_emb, tokens[:, None], state.length)  # (B, 1, H)
+        b = x.shape[0]
         for i, L in enumerate(self._dec):
-            q, k, v = F.linear(x, *L.qkv).chunk(3, dim=-1)
+            q, k, v = L.qkv(x).view(b, 3, L.heads, 1, -1).unbind(1)  # each (B, heads, 1, d)
             k, v = state.append(i, k, v)
-            x = _norm(x + F.linear(_attend(q, k, v, L.heads), *L.o), L.ln1)
+            x = _norm(x + L.o(F.scaled_dot_product_attention(q, k, v).reshape(b, 1, -1)), L.ln1)
             # a command's rows all read the same encoder states: its k rows are one query block
-            ck, cv = state.cross[i]
-            q = F.linear(x, *L.cq).reshape(ck.shape[0], -1, x.shape[-1])  # (N, k, H)
-            c = _attend(q, ck, cv, L.heads, state.cross_mask).reshape(x.shape)
-            x = _norm(x + F.linear(c, *L.co), L.ln2)
-            x = _feed_forward(x, L)
+            ck, cv = state.cross[i]  # (N, heads, S, d)
+            q = L.cq(x).view(ck.shape[0], -1, L.heads, ck.shape[-1]).transpose(1, 2)  # (N, heads, k, d)
+            c = F.scaled_dot_product_attention(q, ck, cv, attn_mask=state.cross_mask)
+            x = _norm(x + L.co(c.transpose(1, 2).reshape(b, 1, -1)), L.ln2)
+            x = _norm(x + L.ff2(L.ff1(x)), L.ln3)
         state.length += 1
-        h = _norm(F.gelu(F.linear(x, *self._t)), self._tln)
-        return F.linear(h, *self._out)[:, 0].float().log_softmax(-1)
+        return self._out(_norm(self._t(x), self._tln))[:, 0].float().log_softmax(-1)
 
 
 class LeanDecodingState:
-    """Cross-attention keys/values (N, S, H) of N commands with their padding mask, and the
-    self-attention cache (B, t, H) of their B = N·k rows (command-major)."""
+    """Cross-attention keys/values (N, heads, S, d) of N commands with their padding mask, and the
+    self-attention cache (B, heads, t, d) of their B = N·k rows (command-major)."""
 
     def __init__(self, cross: list, cross_mask: Optional[torch.Tensor] = None, rows_per_command: Optional[int] = None):
         self.cross = cross
@@ -196,9 +229,9 @@ class LeanDecodingState:
         self.length = 0
 
     def append(self, i: int, k: torch.Tensor, v: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """Layer ``i``'s cache grown by this step's keys/values (B, 1, H) → (B, t, H)."""
+        """Layer ``i``'s cache grown by this step's keys/values (B, heads, 1, d) → (B, heads, t, d)."""
         if self.keys[i] is not None:
-            k, v = torch.cat([self.keys[i], k], dim=1), torch.cat([self.values[i], v], dim=1)
+            k, v = torch.cat([self.keys[i], k], dim=2), torch.cat([self.values[i], v], dim=2)
         self.keys[i], self.values[i] = k, v
         return k, v
 

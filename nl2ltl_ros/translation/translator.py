@@ -47,15 +47,17 @@ class Translator:
         # grammar/none outputs may be longer than any enumerated formula
         self.max_new_tokens = manifest.max_label_tokens * (2 if grammar else 1) + 1
         self._lean = None
+        self.precision = "float32"  # what the lean path computes in ("float32" for generate)
         # the lean beam search reproduces generate's at length penalty 0 (the default) only
         if self.config.lean_decoding and (self.config.beam_size == 1 or self.config.length_penalty == 0):
-            from .lean_bert import LeanBert2Bert
+            from .lean_bert import LeanBert2Bert, resolve_dtype
 
             if LeanBert2Bert.supports(model):
-                import torch
-
-                self._lean = LeanBert2Bert(model, torch.bfloat16 if self.config.bf16 else torch.float32)
+                dtype = resolve_dtype(self.config.precision)
+                self._lean = LeanBert2Bert(model, dtype)
+                self.precision = str(dtype).removeprefix("torch.")
         self._lock = threading.Lock()
+        self._reads: dict = {}  # beam token ids -> (text, formula, ltl), see _read
         cal = manifest.calibration or {}
         self.temperature = temperature_of(cal) if self.config.calibrated else 1.0
         self.threshold = self.config.confidence_threshold
@@ -163,15 +165,29 @@ class Translator:
         return generate_beams(self.model, self.tokenizer, self.codec, inputs, beam_size=c.beam_size,
                               length_penalty=c.length_penalty, **common)
 
-    def _candidates(self, beams) -> list[Candidate]:
-        merged: dict = {}
-        for ids, score in sorted(beams, key=lambda b: -b[1]):
+    def _read(self, ids) -> tuple:
+        """(text, formula or None, Spot string or None) of a beam's tokens.  Cached: the beams of a
+        trie-constrained model are a few hundred formulas, and parsing and printing them cost more
+        than the batched search itself."""
+        key = tuple(ids)
+        hit = self._reads.get(key)
+        if hit is None:
             text = self.codec.decode(ids)
             try:
                 f = self.domain.parse(text, self.syntax)
-                key, ltl = f, to_spot_string(f)
+                hit = (text, f, to_spot_string(f))
             except (LTLSyntaxError, KeyError, ValueError):
-                f, key, ltl = None, text, None
+                hit = (text, None, None)
+            if len(self._reads) >= 100_000:  # grammar/none decoding: unbounded outputs
+                self._reads.clear()
+            self._reads[key] = hit
+        return hit
+
+    def _candidates(self, beams) -> list[Candidate]:
+        merged: dict = {}
+        for ids, score in sorted(beams, key=lambda b: -b[1]):
+            text, f, ltl = self._read(ids)
+            key = text if f is None else f
             if key in merged:  # two token paths to one formula: pool their mass
                 c = merged[key]
                 p = c.probability + math.exp(score)

@@ -48,7 +48,7 @@ def test_other_architectures_are_not_taken_over(tiny_bart):
 @pytest.mark.parametrize("beam", [1, 5])
 def test_translator_results_do_not_depend_on_the_path(tiny_embedded, beam):
     out, _ = tiny_embedded
-    cfg = TranslatorConfig(beam_size=beam, top_k=beam, confidence_threshold=0.0)
+    cfg = TranslatorConfig(beam_size=beam, top_k=beam, confidence_threshold=0.0, precision="float32")
     lean = Translator.load(out, cfg)
     slow = Translator.load(out, TranslatorConfig(**{**cfg.__dict__, "lean_decoding": False}))
     assert (lean.decoding_path, slow.decoding_path) == ("lean", "generate")
