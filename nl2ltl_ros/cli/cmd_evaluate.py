@@ -18,6 +18,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--limit", type=int, default=None, help="only the first N rows")
     p.add_argument("--json", type=Path, default=None, metavar="OUT.json", help="also write the metrics as JSON")
     p.add_argument("--markdown", type=Path, default=None, metavar="OUT.md", help="also write a markdown table")
+    p.add_argument("--domain", help="target domain of a lifted model (train --lifted): a name in config/domains or a "
+                                    "YAML path; the data's labels are that domain's formulas")
     p.add_argument("--calibrate", action="store_true",
                    help="fit the confidence temperature and the target-error table on this labelled file and "
                         "save them in the model's manifest (use a dev set, not the data you report on)")
@@ -29,9 +31,13 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         cfg = translator_config(args)
+        tr = Translator.load(args.model, cfg, args.domain)
+        if args.calibrate and tr.manifest.domain == "lifted":
+            print("error: --calibrate fits a per-domain model's confidence; a lifted model's depends on the target "
+                  "domain, so it is not saved", file=sys.stderr)
+            return 2
         m = evaluate_model(args.model, args.data, decoding=cfg.decoding, top_k=cfg.top_k, beam_size=cfg.beam_size,
-                           limit=args.limit, num_threads=cfg.num_threads, batch_size=cfg.batch_size,
-                           translator=Translator.load(args.model, cfg))
+                           limit=args.limit, num_threads=cfg.num_threads, batch_size=cfg.batch_size, translator=tr)
     except ModelLoadError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1

@@ -12,6 +12,7 @@ pytest.importorskip("transformers")
 
 from nl2ltl_ros.cli import main  # noqa: E402
 from nl2ltl_ros.ltl.ast import atoms  # noqa: E402
+from nl2ltl_ros.ltl.infix import parse_infix  # noqa: E402
 from nl2ltl_ros.translation import ModelLoadError, Translator, TranslatorConfig, TranslationStatus  # noqa: E402
 from nl2ltl_ros.translation.lifted_model import LiftedTranslator, train_lifted  # noqa: E402
 
@@ -85,6 +86,30 @@ def test_cli_translate_with_domain(lifted_model, lab_yaml, capsys):
                  "wash your hands at the sink"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["raw"] is not None and "sink" in out["raw"]
+
+
+def test_cli_evaluate_scores_a_lifted_model_on_a_new_domain(lifted_model, lab_yaml, tmp_path, capsys):
+    from nl2ltl_ros.domain import load_domain
+
+    lab = load_domain(lab_yaml)
+    gold = lab.print(parse_infix("F sink"), "raw")
+    rows = [{"natural": "go to the sink", "raw_ltl": gold}, {"natural": "visit the wash basin", "raw_ltl": gold},
+            {"natural": "hello there", "raw_ltl": gold}]  # names nothing: an error, scored as a miss
+    data = tmp_path / "lab.jsonl"
+    data.write_text("".join(json.dumps(r) + "\n" for r in rows))
+    out = tmp_path / "m.json"
+    assert main(["evaluate", "--model", str(lifted_model), "--domain", str(lab_yaml), "--data", str(data),
+                 "--json", str(out)]) == 0
+    m = json.loads(out.read_text())
+    # lab allows one structure (F a), so a command naming one place has one lifted answer
+    assert (m["domain"], m["n"]) == ("lab", 3)
+    assert m["exact"] == m["semantic"] == m["parse_rate"] == pytest.approx(2 / 3)
+    assert "exact" in capsys.readouterr().out
+    # without --domain a lifted model is refused with the reason
+    assert main(["evaluate", "--model", str(lifted_model), "--data", str(data)]) == 1
+    assert "--domain" in capsys.readouterr().err
+    assert main(["evaluate", "--model", str(lifted_model), "--domain", str(lab_yaml), "--data", str(data),
+                 "--calibrate"]) == 2
 
 
 def test_cli_train_lifted_refuses_bad_arguments(tmp_path, capsys):
