@@ -18,6 +18,7 @@ from typing import Mapping, Optional
 
 from ..domain import Domain
 from ..ltl.ast import Atom, Formula, atoms, substitute
+from .context import complement_lists, in_context
 from .lexicon import BREAKERS, COLOURS, NEGATION, ORDINALS, STOPWORDS, Lexicon, norm, tokens
 from .patterns import MAX_REFERENCES, PLACEHOLDERS
 
@@ -115,7 +116,7 @@ def _runs(toks: list[str], lex: Lexicon) -> list[tuple[int, int]]:
 
 
 def _words(toks, span, lex) -> frozenset[str]:
-    return frozenset(w for w in (lex.spell(t) for t in toks[span[0]:span[1]]) if w in lex.vocabulary)
+    return lex.words(toks[span[0]:span[1]])
 
 
 def _resolve(scores: dict[str, float]) -> tuple[str, tuple[str, ...]]:
@@ -178,7 +179,7 @@ def find_mentions(text: str, domain: Domain) -> tuple[list[str], list[Mention]]:
         if status == "ambiguous" and after in COLOURS and after not in lex.vocabulary:
             span = (span[0], span[1] + 1)  # "cubes that are not orange": the colour decides, by similarity
         mentions.append(Mention(start, span[1], " ".join(toks[start:span[1]]), status, cands, neg))
-    for lo, hi, ap in _complement_lists(toks, lex):  # "the yellow , green and blue cubes" = not red
+    for lo, hi, ap in complement_lists(toks, lex):  # "the yellow , green and blue cubes" = not red
         mentions = [m for m in mentions if m.end <= lo or m.start >= hi]
         mentions.append(Mention(lo, hi, " ".join(toks[lo:hi]), "grounded", (ap,)))
     covered = {i for m in mentions for i in range(m.start, m.end)}
@@ -190,85 +191,7 @@ def find_mentions(text: str, domain: Domain) -> tuple[list[str], list[Mention]]:
                 start -= 1
             mentions.append(Mention(start, i + 1, " ".join(toks[start:i + 1]), "unknown", ()))
     mentions.sort(key=lambda m: m.start)
-    return toks, _in_context(toks, mentions, lex)
-
-
-def _complement_lists(toks, lex: Lexicon) -> list[tuple[int, int, str]]:
-    """Spans listing colours that are all of a domain's excluded colours but one, with the
-    AP that excludes that one.  Where APs are complements ("any non red cubes", one per
-    colour), the colours those REs exclude are the whole range, so "the yellow, green and
-    blue blocks" is the set "non red cubes" names.  Nothing happens in other domains."""
-    owner: dict[str, set] = {}
-    for ap, sets in lex.expressions.items():
-        for r in sets:
-            if NEGATION in r:
-                for c in r & COLOURS:
-                    owner.setdefault(c, set()).add(ap)
-    if len(owner) < 3 or any(len(v) != 1 for v in owner.values()):
-        return []
-    out, i, n = [], 0, len(toks)
-    while i < n:
-        if lex.spell(toks[i]) not in owner:
-            i += 1
-            continue
-        lo, colours, j = i, [], i
-        while j < n:
-            w = lex.spell(toks[j])
-            if w in owner:
-                colours.append(w)
-                j += 1
-            elif toks[j] in (",", "and", "or") and j + 1 < n and lex.spell(toks[j + 1]) in owner:
-                j += 1
-            else:
-                break
-        missing = set(owner) - set(colours)
-        if len(colours) >= 2 and len(missing) == 1 and (j == n or lex.spell(toks[j]) != NEGATION):
-            hi = j
-            while hi < n and (toks[hi] in RUN_GAP or toks[hi] in ("colored", "colour", "color")):
-                hi += 1
-            if hi < n and lex.spell(toks[hi]) in lex.vocabulary and lex.spell(toks[hi]) not in owner:
-                hi += 1  # the head noun ("blocks")
-            else:
-                hi = j
-            (ap,) = owner[missing.pop()]
-            out.append((lo, hi, ap))
-        i = max(j, i + 1)
-    return out
-
-
-def _in_context(toks, mentions: list[Mention], lex: Lexicon) -> list[Mention]:
-    """Read mentions against each other, as a listener does:
-
-    * an object that several APs carry ("the chair": the blue / green room with the chair)
-      and a place mentioned with it that picks one of them ("… to the green room") are one
-      reference, the place's: it takes that AP and the object stays plain words;
-    * a one-word kind ("blocks") grounded on its own, and a mention of a narrower AP that
-      contains the word ("the blocks that are not red"), are the same thing: both take the
-      narrower AP (one placeholder)."""
-    words = {(m.start, m.end): _words(toks, (m.start, m.end), lex) for m in mentions}
-    out = list(mentions)
-    for m in mentions:
-        if m.status != "ambiguous" or m not in out:
-            continue
-        later = [n for n in out if n.start > m.start] + [n for n in reversed(out) if n.start < m.start]
-        for n in later:
-            if n.status != "grounded":
-                continue
-            both = words[m.start, m.end] | words[n.start, n.end]
-            fits = [c for c in m.candidates if any(both <= r for r in lex.expressions[c])]
-            if len(fits) == 1:
-                out[out.index(n)] = replace(n, candidates=(fits[0],))
-                out.remove(m)
-                break
-    for i, m in enumerate(out):
-        w = words[m.start, m.end]
-        if m.status != "grounded" or m.negated or len(w) != 1:
-            continue
-        wider = [n for n in out if n.status == "grounded" and n.ap != m.ap
-                 and any(w < r for r in lex.expressions[n.ap]) and words[n.start, n.end] - w]
-        if len({n.ap for n in wider}) == 1:
-            out[i] = replace(m, candidates=(wider[0].ap,))
-    return out
+    return toks, in_context(toks, mentions, lex)
 
 
 def lift(text: str, domain: Domain) -> LiftedCommand:

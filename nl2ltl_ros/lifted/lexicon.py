@@ -119,6 +119,10 @@ class Lexicon:
         near = [w for w in self.vocabulary if len(w) >= 5 and _one_edit(n, w)]
         return near[0] if len(near) == 1 else n
 
+    def words(self, toks) -> frozenset[str]:
+        """The vocabulary words of a token span, in their matching forms."""
+        return frozenset(w for w in (self.spell(t) for t in toks) if w in self.vocabulary)
+
     def score(self, words: frozenset[str]) -> dict[str, float]:
         """AP → how well ``words`` name it: 1 when they are one of its REs, |M|/|R| when a
         part of one, else the Jaccard overlap with its best RE (0 when nothing is shared)."""
