@@ -146,6 +146,7 @@ class Planner:
         from .solve import Outcome
 
         note = ""
+        shortcut_end = time.perf_counter() + (cfg.coarse_time_share + cfg.refine_time_share) * cfg.time_limit
         for ccfg in self._coarse_configs(cfg, formula):
             with timing.stage("coarse"):
                 coarse = Planner(ccfg, self.world, self.dynamics).plan(formula, start=x0)
@@ -157,7 +158,8 @@ class Planner:
                 note = f" (coarse plan: {coarse.status.value})"
                 continue
             hover = coarse.loop_index == ccfg.horizon - 1
-            share = min(deadline, time.perf_counter() + cfg.refine_time_share * cfg.time_limit)
+            # the fine passes get their share, and what the coarse plan left of its own, but at least half
+            share = min(deadline, max(shortcut_end, time.perf_counter() + 0.5 * cfg.refine_time_share * cfg.time_limit))
             best = self._seed(formula, cfg, x0, hover, coarse, share, timing)
             if best is not None:
                 return _Attempt(self._improve(formula, cfg, x0, hover, best, share, timing), hover, refined=True)
