@@ -45,11 +45,14 @@ class PlannerConfig:
     knots *and* the open steps between them, so a plan cannot satisfy it only
     at the sampling instants (see :mod:`.encoding`).
     ``coarse_factor`` r > 1: plan first over the same duration with T/r steps
-    of r·dt, then solve the full MILP with its binaries restricted to windows
-    around that plan's schedule, falling back to the unrestricted MILP when
-    that fails (see :mod:`.refine`); ``coarse_time_share`` of ``time_limit``
-    bounds the coarse plan and ``refine_time_share`` the restricted MILP (its
-    best plan at that point is returned, FEASIBLE unless a bound certifies it).  0 or 1: off.
+    of r·dt, resample that plan to the fine steps, and improve it with fine
+    MILPs whose binaries stay within ``refine_window`` steps of the best
+    schedule so far (local search), falling back to the unrestricted MILP only
+    when there is no coarse plan (see :mod:`.refine`); ``coarse_time_share`` of
+    ``time_limit`` bounds the coarse plan (a second try gets 0.3 of the limit when
+    the first found none) and ``refine_time_share``, plus what the coarse plan
+    left of its share, the fine passes (the best plan at that point is
+    returned, FEASIBLE unless a bound certifies it).  0 or 1: off.
     ``loop``: ``free`` lets the solver pick the loop-back step (λ, T binaries);
     ``hover`` fixes it to T-1 (the plan ends hovering); ``auto`` tries
     ``hover`` first and falls back to ``free`` when that is infeasible.
@@ -77,7 +80,7 @@ class PlannerConfig:
     segment_constraints: bool = field(default=True, metadata=meta("Constrain the straight segments between knots too"))
     continuous_semantics: bool = field(default=True, metadata=meta("X-free formulas: hold the formula on the continuous path between knots too, not only at the knots"))
     coarse_factor: int = field(default=4, metadata=meta("Plan first with T/r steps of r*dt and solve the full MILP near that schedule (0 or 1: off)", 0, 20))
-    coarse_time_share: float = field(default=0.06, metadata=meta("Share of time_limit the coarse plan may use (once more x2.5 when it found none)", 0.01, 0.99))
+    coarse_time_share: float = field(default=0.06, metadata=meta("Share of time_limit the coarse plan may use (once more with 0.3 of time_limit when it found none)", 0.01, 0.99))
     refine_time_share: float = field(default=0.04, metadata=meta("Share of time_limit the fine MILPs near the coarse plan's schedule may use (plus what the coarse plan left of its share) before the best plan is taken", 0.01, 0.99))
     refine_window: int = field(default=2, metadata=meta("Local search: fine steps each binary may move from the best plan's schedule per pass", 1, 20))
 

@@ -5,8 +5,9 @@ Stages, each a method and each timed in :class:`~.results.Timing`:
 1. ``_parse``: text → formula, atoms checked against the world (ERROR, no model built);
 2. ``_start_state``: the start checked (ERROR);
 3. geometric pre-checks (:mod:`.precheck`): INFEASIBLE with a proof;
-4. ``_search``: the coarse-to-fine shortcut (:mod:`.refine`; with obstacles a second,
-   finer coarse plan when the first fails), then the full lasso MILP
+4. ``_search``: the coarse-to-fine shortcut (:mod:`.refine`: a coarse plan, resampled to
+   the fine steps, then snapped and improved by local search with fine MILPs near its
+   schedule; with obstacles a second, finer coarse plan when the first fails), else the full lasso MILP
    (:mod:`.encoding`) for each allowed loop kind, within what is left of ``time_limit``;
    it ends in one :class:`~.solve.SolveOutcome`;
 5. ``_finish``: the outcome's status, independent verification (:mod:`.verify`) and the
@@ -31,13 +32,15 @@ from ..ltl.infix import parse_infix, print_infix
 from .config import PlannerConfig
 from .dynamics import DOUBLE_INTEGRATOR, POS, VEL, start_state
 from .precheck import unsatisfiable_reason
-from .refine import coarse_config, resample, restrict_to_schedule
+from .refine import as_plan, coarse_configs, resample, restrict_to_schedule
 from .results import ErrorKind, PlanResult, PlanStatus, Timing
 from .verify import verify_plan
 from .world import World, load_world
 
 
-COARSE_RETRY = 2.5  # a coarse plan with no incumbent in its share gets this many times the share once more
+# A coarse plan with no incumbent in its share (a loaded machine) gets this share of the time
+# limit once more: its MILP has a quarter of the full one's binaries, so it is the better bet.
+COARSE_RETRY_SHARE = 0.3
 
 
 class PlanError(Exception):
@@ -147,12 +150,12 @@ class Planner:
 
         note = ""
         shortcut_end = time.perf_counter() + (cfg.coarse_time_share + cfg.refine_time_share) * cfg.time_limit
-        for ccfg in self._coarse_configs(cfg, formula):
+        for ccfg in coarse_configs(cfg, formula, self.world):
             with timing.stage("coarse"):
                 coarse = Planner(ccfg, self.world, self.dynamics).plan(formula, start=x0)
                 if coarse.status is PlanStatus.TIMEOUT and time.perf_counter() < deadline:
                     # no incumbent in the short share (a loaded machine): once more with the long one
-                    longer = ccfg.replace(time_limit=ccfg.time_limit * COARSE_RETRY)
+                    longer = ccfg.replace(time_limit=max(ccfg.time_limit, COARSE_RETRY_SHARE * cfg.time_limit))
                     coarse = Planner(longer, self.world, self.dynamics).plan(formula, start=x0)
             if not coarse.ok:
                 note = f" (coarse plan: {coarse.status.value})"
@@ -208,36 +211,16 @@ class Planner:
         from .solve import Outcome
 
         while not self._certified(formula, cfg, x0, hover, best) and time.perf_counter() < deadline:
-            out = self._solve(formula, cfg, x0, hover, deadline, timing, self._as_plan(best, cfg),
+            out = self._solve(formula, cfg, x0, hover, deadline, timing, as_plan(best, cfg),
                               width=cfg.refine_window)
             if out.outcome not in (Outcome.OPTIMAL, Outcome.FEASIBLE) or out.objective >= best.objective * (1 - 1e-3):
                 break
             best = out
         return best
 
-    @staticmethod
-    def _as_plan(out, cfg: PlannerConfig) -> PlanResult:
-        """A solve outcome as the (fine) plan whose schedule the next windowed MILP follows."""
-        return PlanResult(PlanStatus.FEASIBLE, "", states=out.X.T, inputs=out.U.T,
-                          loop_index=int(np.argmax(out.lam)), horizon=cfg.horizon)
-
     def _certified(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, out) -> bool:
         return self._certify(out.objective, self._lower_bound(formula, cfg, x0, hover, out), cfg)[0] \
             is PlanStatus.OPTIMAL
-
-    def _coarse_configs(self, cfg: PlannerConfig, formula: Formula) -> list:
-        """The coarse plans to try in turn: ``coarse_factor``, and with obstacles also half of it,
-        since a path through doorways spends a step per free cell it crosses (see :mod:`.cells`)
-        and a coarse plan of few long steps often cannot fit."""
-        first = coarse_config(cfg, formula)
-        if first is None:
-            return []
-        out = [first]
-        if self.world.obstacles and cfg.coarse_factor // 2 > 1:
-            second = coarse_config(cfg.replace(coarse_factor=cfg.coarse_factor // 2), formula)
-            if second is not None:  # twice the steps, twice the time share
-                out.append(second.replace(time_limit=2 * second.time_limit))
-        return out
 
     def _solve(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, deadline: float,
                timing: Timing, coarse: Optional[PlanResult] = None, width: Optional[int] = None):

@@ -8,23 +8,35 @@ times fewer, ``r`` times longer steps (``T_c = T / r`` knots of ``r·dt``) has
 schedule is close to the fine one's.  So (``coarse_factor = r``):
 
 1. plan at ``(T_c, r·dt)`` (verified like any plan);
-2. build the full ``(T, dt)`` MILP and allow, at fine step ``k``, only what
-   the coarse plan did within ``±r`` steps of ``k``::
+2. :func:`resample` it: each coarse input held for ``r`` fine steps is the same
+   zero-order-hold path with the same effort, so once the fine verifier accepts it,
+   it is a fine plan that cost no solver time (the *seed*);
+3. *snap*: the fine MILP with every binary allowed only where the seed has it at
+   that very fine step (:func:`restrict_to_schedule` with ``width = 0``): an almost
+   fixed schedule, solved in a fraction of a second, whose trajectory now uses the
+   finer steps (typically 10-25% less effort than the seed);
+4. *local search*: the fine MILP with the binaries allowed within ``± refine_window``
+   fine steps of the best plan's schedule, repeated around each better plan until
+   one is certified, none is better, or the share of the time limit is spent.
 
-       z^a_k ≤ max{ [p^c_j ∈ a] : |k − ρ j| ≤ r }              (being inside a)
-       f^a_{i,k} ≤ max{ [a_i·p^c_j ≥ b_i] : |k − ρ j| ≤ r }     (leaving a by face i;
+The window constraints, for a plan ``p^c`` with ``T_c`` knots and half-width ``w``
+(``ρ = T / T_c``; in steps 3-4 the plan is already fine, ``ρ = 1``)::
+
+       z^a_k ≤ max{ [p^c_j ∈ a] : |k − ρ j| ≤ w }              (being inside a)
+       f^a_{i,k} ≤ max{ [a_i·p^c_j ≥ b_i] : |k − ρ j| ≤ w }     (leaving a by face i;
                                                                   obstacles alike)
-       s^c_k ≤ max{ [p^c_j ∈ cell c] : |k − ρ j| ≤ r }           (free cells, box obstacles)
-       λ_k ≤ [|k − ρ l^c| ≤ r]                                   (loop start)
+       s^c_k ≤ max{ [p^c_j ∈ cell c] : |k − ρ j| ≤ w }           (free cells, box obstacles)
+       λ_k ≤ [|k − ρ l^c| ≤ w]                                   (loop start)
 
-   with ``ρ = T / T_c`` and ``p^c_j`` the coarse knots.  Continuous variables
-   (the trajectory itself) are untouched, so the fine solve still optimises
-   the motion; only the combinatorics shrink.  Formulas with ``X`` skip all this:
-   they count steps, and a coarse step is ``r`` fine ones.
-3. The restricted MILP's answers are feasible for the full one (it only adds
-   constraints), so its plan is verified and returned as it is.  If it is
-   infeasible, or the coarse plan fails, the planner solves the unrestricted
-   MILP with the time that is left: the shortcut can cost time, never a plan.
+Continuous variables (the trajectory itself) are untouched, so each fine solve
+still optimises the motion; only the combinatorics shrink.  Formulas with ``X``
+skip all this: they count steps, and a coarse step is ``r`` fine ones.  Every
+restricted MILP only adds constraints, so its plans are plans of the full problem,
+and only a better plan replaces the best one: the passes can cost time, never a
+plan.  When ``T`` is not a multiple of ``T_c`` (no seed), the fine MILP is
+restricted to ``± r`` steps around the coarse knots instead; if that finds no plan,
+or the coarse plan fails, the planner solves the unrestricted MILP with the time
+that is left.
 
 Optimality: the restricted optimum is not the full one's.  The planner calls
 it OPTIMAL only when :func:`~.bounds.effort_lower_bound` certifies the
@@ -64,6 +76,30 @@ def coarse_config(cfg: PlannerConfig, formula: Formula) -> Optional[PlannerConfi
     tc = int(cfg.horizon) // r
     return cfg.replace(horizon=tc, dt=cfg.dt * cfg.horizon / tc, coarse_factor=0,
                        time_limit=max(cfg.time_limit * cfg.coarse_time_share, 0.1))
+
+
+def coarse_configs(cfg: PlannerConfig, formula: Formula, world: World) -> list:
+    """The coarse plans to try in turn: ``coarse_factor``, and with obstacles also half of it,
+    since a path through doorways spends a step per free cell it crosses (see :mod:`.cells`)
+    and a coarse plan of few long steps often cannot fit."""
+    first = coarse_config(cfg, formula)
+    if first is None:
+        return []
+    out = [first]
+    if world.obstacles and cfg.coarse_factor // 2 > 1:
+        second = coarse_config(cfg.replace(coarse_factor=cfg.coarse_factor // 2), formula)
+        if second is not None:  # twice the steps, twice the time share
+            out.append(second.replace(time_limit=2 * second.time_limit))
+    return out
+
+
+def as_plan(out, cfg: PlannerConfig) -> PlanResult:
+    """A solve outcome (``X (12, T+1)``, ``U``, ``lam``) as the fine plan whose schedule the next
+    windowed MILP follows."""
+    from .results import PlanStatus
+
+    return PlanResult(PlanStatus.FEASIBLE, "", states=out.X.T, inputs=out.U.T,
+                      loop_index=int(np.argmax(out.lam)), horizon=cfg.horizon)
 
 
 def resample(coarse: PlanResult, cfg: PlannerConfig, dynamics) -> Optional[tuple[np.ndarray, np.ndarray, int]]:

@@ -8,6 +8,7 @@ import pytest
 from nl2ltl_ros.ltl.infix import parse_infix
 from nl2ltl_ros.planning import Planner, PlanStatus
 from nl2ltl_ros.planning import planner as planner_module
+from nl2ltl_ros.planning import refine as refine_module
 from nl2ltl_ros.planning.dynamics import DOUBLE_INTEGRATOR
 from nl2ltl_ros.planning.refine import coarse_config, resample
 from nl2ltl_ros.planning.verify import verify_plan
@@ -113,12 +114,12 @@ def test_without_a_resampled_plan_a_failed_shortcut_falls_back_to_the_full_milp(
 def test_a_failed_coarse_plan_falls_back_too(monkeypatch):
     monkeypatch.setattr(planner_module, "restrict_to_schedule",
                         lambda *a: pytest.fail("no restriction without a coarse plan"))
-    real = planner_module.coarse_config
+    real = refine_module.coarse_config
     # a coarse plan that cannot move fast enough to reach b: proven infeasible, though the fine one is not
     def slow_coarse(cfg, f):
         c = real(cfg, f)
         return c.replace(max_velocity=0.05) if c is not None else None
 
-    monkeypatch.setattr(planner_module, "coarse_config", slow_coarse)
+    monkeypatch.setattr(refine_module, "coarse_config", slow_coarse)
     r = Planner(small_config(horizon=24, dt=0.5, coarse_factor=4), corridor()).plan("F ( b )")
     assert r.ok and r.verified and "coarse-to-fine" not in r.reason, r.reason
