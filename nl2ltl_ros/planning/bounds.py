@@ -157,7 +157,9 @@ def effort_lower_bound(formula: Formula, world: World, start: np.ndarray, horizo
     rest: each monotone leg of ``D_j`` in ``t_j`` costs ``≥ 2·D_j/t_j``, giving ``2·C/τ``.  A free
     loop may end moving, so its last leg costs only ``≥ D/t``: ``C/τ``.  ``C`` (per axis, summed) is
     the largest of the ordered-chain costs (:func:`_legs_cost`) and the any-order sweep over all
-    targets (:func:`_sweep_cost`), or over one shared order (:func:`_interleaved_cost`).  The loop
+    targets (:func:`_sweep_cost`), or over one shared order (:func:`_interleaved_bound`); for each
+    chain and order also the bound with leg durations shared by all axes (:func:`_coupled_bound`,
+    which gives a free loop's last leg half weight rather than all legs).  The loop
     of a lasso is periodic and must touch every ``G F`` target each period: per axis two legs
     across their span ``R``, plus the way there from the start (:func:`_lasso_cost`).
     """
@@ -172,12 +174,13 @@ def effort_lower_bound(formula: Formula, world: World, start: np.ndarray, horizo
         boxes = [b for b in (_box(t, world) for t in seq) if b is not None]
         boxes_all += boxes
         if boxes:
-            cost = sum(_legs_cost(float(start[i]), [(b[0][i], b[1][i]) for b in boxes]) for i in range(3))
-            best = max(best, factor * cost / tau)
+            ivs = tuple(tuple((float(b[0][i]), float(b[1][i])) for b in boxes) for i in range(3))
+            cost = sum(_legs_cost(float(start[i]), list(ivs[i])) for i in range(3))
+            best = max(best, factor * cost / tau, _coupled_bound(tuple(float(v) for v in start[:3]), ivs, tau, hover))
     if len(boxes_all) > 1:
         cost = sum(_sweep_cost(float(start[i]), [(b[0][i], b[1][i]) for b in boxes_all]) for i in range(3))
         best = max(best, factor * cost / tau)
-        best = max(best, factor * _interleaved_cost(chains, world, start, _firsts(formula)) / tau)
+        best = max(best, _interleaved_bound(chains, world, start, tau, hover, _firsts(formula)))
     loop_boxes = [b for b in (_box(t, world) for t in cycle) if b is not None]
     if len(loop_boxes) > 1:
         best = max(best, sum(_lasso_cost(float(start[i]), [(b[0][i], b[1][i]) for b in loop_boxes])
@@ -215,8 +218,9 @@ def _firsts(formula: Formula) -> list:
     return out
 
 
-def _interleaved_cost(chains: list, world: World, start: np.ndarray, firsts=()) -> float:
-    """``min`` over the visiting orders that keep each chain's order of ``Σ_i`` (axis-``i`` legs cost).
+def _interleaved_bound(chains: list, world: World, start: np.ndarray, tau: float, hover: bool, firsts=()) -> float:
+    """``min`` over the visiting orders that keep each chain's order of the bound for that order:
+    the larger of ``factor·Σ_i (axis-i legs cost)/τ`` and :func:`_coupled_bound`.
 
     The sweep bound lets every axis pick its own order; a path visits the targets in one
     order, the same on all axes, so the least sum over shared orders is also a bound.  Valid
@@ -237,13 +241,14 @@ def _interleaved_cost(chains: list, world: World, start: np.ndarray, firsts=()) 
     chain_of = tuple(j for j, c in enumerate(seqs) for _ in c)
     before = tuple((flat.index(q), flat.index(p)) for q, p in firsts
                    if q in flat and p in flat and (q,) in seqs)
-    return _best_order(tuple(float(v) for v in start[:3]), ivs, chain_of, before)
+    return _best_order(tuple(float(v) for v in start[:3]), ivs, chain_of, before, float(tau), bool(hover))
 
 
 @lru_cache(maxsize=4096)
-def _best_order(start: tuple, ivs: tuple, chain_of: tuple, before: tuple = ()) -> float:
+def _best_order(start: tuple, ivs: tuple, chain_of: tuple, before: tuple, tau: float, hover: bool) -> float:
     best = np.inf
     n = len(chain_of)
+    factor = 2.0 if hover else 1.0
     for order in permutations(range(n)):
         at = {k: pos for pos, k in enumerate(order)}
         if any(at[a] > at[b] for a, b in before):
@@ -254,7 +259,61 @@ def _best_order(start: tuple, ivs: tuple, chain_of: tuple, before: tuple = ()) -
         cost = 0.0
         for i in range(3):
             cost += _legs_cost(start[i], [ivs[i][k] for k in order])
-            if cost >= best:
-                break
-        best = min(best, cost)
+        bound = factor * cost / tau
+        if bound < best:
+            bound = max(bound, _coupled_bound(start, tuple(tuple(ivs[i][k] for k in order) for i in range(3)),
+                                              tau, hover))
+        best = min(best, bound)
     return float(best) if np.isfinite(best) else 0.0
+
+
+@lru_cache(maxsize=16384)
+def _coupled_bound(start: tuple, ivs: tuple, tau: float, hover: bool, rounds: int = 8) -> float:
+    """Effort bound for visiting the boxes ``ivs`` (per axis, in visiting order) with the leg
+    durations shared by the three axes (the other bounds let each axis split the time its own way).
+
+    Leg ``j`` (visit ``j-1`` to visit ``j``, ``t_j`` seconds, ``Σ t_j ≤ τ``) must move axis ``i``
+    by at least the gap ``d_ij`` between the two intervals (the start is a point), in a fixed
+    direction, so ``v_i`` reaches ``d_ij / t_j`` in that direction during the leg (``v`` is
+    continuous).  In a run of legs of one direction the peak is ``≥`` each of them, hence
+    ``≥ Σ_j α_j d_ij / t_j`` for any weights ``α ≥ 0`` summing to 1 over the run; from rest,
+    alternating runs, to rest (hover), ``∫|u_i| ≥ TV(v_i) ≥ 2 Σ_runs peak`` (a free loop may end
+    moving: its last run counts once).  So ``J ≥ Σ_j c_j / t_j ≥ (Σ_j √c_j)² / τ`` with
+    ``c_j = Σ_i w_run α_j d_ij``, valid for *every* choice of ``α``; a few rounds of best
+    responses (``α`` on the leg with the largest ``d/t`` at the time split that is optimal for
+    the current ``c``) pick a good one, and the largest bound seen is returned."""
+    n = len(ivs[0])
+    runs = []  # (weight, [(leg, gap)]) per run of one direction, on every axis
+    for i in range(3):
+        prev, sign, axis_runs = (start[i], start[i]), 0, []
+        for j, (lo, hi) in enumerate(ivs[i]):
+            d, s = (lo - prev[1], 1) if lo > prev[1] else ((prev[0] - hi, -1) if hi < prev[0] else (0.0, 0))
+            if s and s == sign:
+                axis_runs[-1].append((j, d))
+            elif s:
+                axis_runs.append([(j, d)])
+                sign = s
+            prev = (lo, hi)
+        runs += [(1.0 if (not hover and r is axis_runs[-1]) else 2.0, r) for r in axis_runs]
+    if not runs or tau <= 0:
+        return 0.0
+    alphas = [np.array([d for _, d in r]) / sum(d for _, d in r) for _, r in runs]
+    best = 0.0
+    for _ in range(rounds):
+        c = np.zeros(n)
+        for (w, r), a in zip(runs, alphas):
+            for (j, d), aj in zip(r, a):
+                c[j] += w * aj * d
+        root = np.sqrt(c)
+        best = max(best, float(root.sum() ** 2 / tau))
+        t = tau * root / root.sum()
+        new = []
+        for _, r in runs:
+            rate = [d / t[j] if t[j] > 0 else np.inf for j, d in r]
+            a = np.zeros(len(r))
+            a[int(np.argmax(rate))] = 1.0
+            new.append(a)
+        if all(np.array_equal(a, b) for a, b in zip(new, alphas)):
+            break
+        alphas = new
+    return best

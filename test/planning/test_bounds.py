@@ -100,3 +100,26 @@ def test_one_visiting_order_for_all_axes_is_a_tighter_bound_still_below_the_opti
     names = [n for n in "abc" if n in text]
     sweep = sum(_sweep_cost(0.5, [(regions[n].box[0][i], regions[n].box[1][i]) for n in names]) for i in range(3))
     assert 2 * sweep / ((cfg.horizon - 1) * cfg.dt) < lb <= out.objective + 1e-6
+
+
+def test_shared_leg_times_tighten_an_l_shaped_visit_and_stay_below_the_optimum():
+    """a lies east of the start (only x must move), b north of a (only y): each axis alone could
+    spend the whole duration on its one leg, but the legs share the clock, so the bound is
+    2 (sqrt(Dx) + sqrt(Dy))^2 / tau instead of 2 (Dx + Dy) / tau, and still below the MILP optimum."""
+    from nl2ltl_ros.planning import World
+    from nl2ltl_ros.planning.bounds import _coupled_bound
+    from nl2ltl_ros.planning.world import Region
+
+    regions = {"a": Region.from_box("a", [3, 0, 0], [4, 1, 1]), "b": Region.from_box("b", [3, 3, 0], [4, 4, 1])}
+    w = World("ell", np.zeros(3), np.array([4.0, 4.0, 1.0]), regions, (), np.array([0.5, 0.5, 0.5]))
+    cfg = small_config(horizon=10, dt=1.0, mip_gap=0.0, max_improving_solutions=0)
+    tau = (cfg.horizon - 1) * cfg.dt
+    dx, dy = 3.0 - 0.5, 3.0 - 1.0  # the gaps: start to a on x, a to b on y
+    ivs = (((3.0, 4.0), (3.0, 4.0)), ((0.0, 1.0), (3.0, 4.0)), ((0.0, 1.0), (0.0, 1.0)))
+    assert _coupled_bound((0.5, 0.5, 0.5), ivs, tau, True) == pytest.approx(2 * (dx ** 0.5 + dy ** 0.5) ** 2 / tau)
+    f = parse_infix("F ( a & F b )")
+    lb = effort_lower_bound(f, w, w.start, cfg.horizon, cfg.dt, hover=True)
+    assert lb > 2 * (dx + dy) / tau * 1.5  # well above what the per-axis splits give
+    out = solve(build(f, w, cfg, start_state(w.start), hover=True, effort_cut=False), cfg, 60.0)
+    assert out.outcome is Outcome.OPTIMAL, out.message
+    assert lb <= out.objective + 1e-6
