@@ -86,7 +86,8 @@ def our_corpus(args, domain: str) -> Path:
 
 # TrainConfig fields that decide a cached model is still the one these settings would train
 _TRAIN_KEYS = ("max_steps", "epochs", "learning_rate", "validation_fraction", "max_validation_rows", "patience",
-               "freeze_embeddings", "normalize_numbers", "batch_size", "seed", "decoder_layers")
+               "freeze_embeddings", "normalize_numbers", "batch_size", "seed", "decoder_layers", "length_buckets",
+               "average_weights")
 
 
 def trained(args, domain, corpus, labels, train_file, tag=None, max_steps=None):

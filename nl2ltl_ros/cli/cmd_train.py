@@ -24,12 +24,17 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     g = p.add_mutually_exclusive_group()
     g.add_argument("--max-steps", type=int, default=None,
                    help="step ceiling (default: derived from the corpus size; training stops earlier when "
-                        "validation exact match stops improving)")
+                        "the validation score stops improving)")
     g.add_argument("--epochs", type=float, default=None, help="step ceiling as passes over the corpus")
     p.add_argument("--validation-fraction", type=float, default=0.1,
                    help="share of the training corpus held out (stratified by formula) to pick the best "
                         "checkpoint and stop early; 0 = no validation, train the whole ceiling")
     p.add_argument("--patience", type=int, default=4, help="evaluations without a new best before stopping")
+    p.add_argument("--average-weights", action=argparse.BooleanOptionalAction, default=True,
+                   help="score, keep and save a moving average of the weights (over ~1/5 of the step ceiling)")
+    p.add_argument("--length-buckets", action=argparse.BooleanOptionalAction, default=False,
+                   help="batches of similar length in random order: fewer padding tokens per step (off by default: "
+                        "the one drone run with it scored 76.0 against 82.7)")
     p.add_argument("--max-minutes", type=float, default=None, help="stop cleanly after this much training time")
     p.add_argument("--batch-size", type=int, default=32)
     p.add_argument("--lr", type=float, default=None, help="learning rate (default 1.5e-4)")
@@ -52,7 +57,8 @@ def run(args: argparse.Namespace) -> int:
     cfg = TrainConfig(domain=args.domain, train_file=args.train, out_dir=args.out, base_model=args.base_model,
                       labels=args.labels, max_steps=args.max_steps, max_minutes=args.max_minutes,
                       batch_size=args.batch_size, decoder_layers=args.decoder_layers, seed=args.seed, num_threads=args.threads,
-                      validation_fraction=args.validation_fraction, patience=args.patience, progress=not args.quiet)
+                      validation_fraction=args.validation_fraction, patience=args.patience, progress=not args.quiet,
+                      average_weights=args.average_weights, length_buckets=args.length_buckets)
     if args.epochs is not None:
         cfg.epochs = args.epochs
     if args.lr is not None:

@@ -10,6 +10,7 @@ a usable model when time is up instead of a killed job.
 
 from __future__ import annotations
 
+import contextlib
 import enum
 import math
 import random
@@ -26,7 +27,10 @@ from .label_codec import label_vocabulary
 from .manifest import Manifest, file_sha256
 from .model_card import strip_local_paths, write_model_card
 from .data import NUMBER_WORDS, load_examples, normalize_command
-from .validation import Budget, ValidationHistory, auto_budget, exact_and_loss, make_callback, split_validation
+from .train_average import WeightAverage
+from .train_batches import bucketed_trainer
+from .validation import (Budget, ValidationHistory, auto_budget, exact_and_loss, make_callback, noised_copies,
+                         split_validation)
 
 
 class TrainStatus(str, enum.Enum):
@@ -138,6 +142,24 @@ def _calibrate(model, tokenizer, manifest: Manifest, out_dir: Path, val_rows) ->
     return calibrate(points_from_results(results, [ex.formula for ex in val_rows], tr.config.beam_size == 1))
 
 
+def _weights(model, average) -> dict:
+    """A copy of the weights to keep: the averaged ones when training averages them."""
+    return average.state_dict() if average else {k: v.detach().clone() for k, v in model.state_dict().items()}
+
+
+def _scorer(model, tokenizer, codec, val, noised, max_new_tokens, average):
+    """``() -> (exact match on the split, loss on its noised copy)``, of the averaged weights if any."""
+    def score():
+        with average.swapped_in() if average else contextlib.nullcontext():
+            exact, _ = exact_and_loss(model, tokenizer, [r["input_ids"] for r in val], [r["labels"] for r in val],
+                                      codec, max_new_tokens)
+            _, loss = exact_and_loss(model, tokenizer, [r["input_ids"] for r in noised],
+                                     [r["labels"] for r in noised], codec, max_new_tokens, decode=False)
+        return exact, loss
+
+    return score
+
+
 def train(config: TrainConfig, callbacks: Sequence = ()) -> TrainResult:
     """Fine-tune a translator; raises ValueError on bad input, ModelLoadError on a bad base model.
     ``callbacks`` are extra ``TrainerCallback`` objects (e.g. for a benchmark's own monitoring)."""
@@ -176,28 +198,30 @@ def train(config: TrainConfig, callbacks: Sequence = ()) -> TrainResult:
         warmup_steps=int(cfg.warmup_ratio * budget.ceiling), weight_decay=cfg.weight_decay,
         lr_scheduler_type="linear", logging_steps=cfg.logging_steps, save_strategy="no",
         report_to=[], disable_tqdm=not cfg.progress, seed=cfg.seed, dataloader_num_workers=0,
-        # random batches: transformers' length grouping sorts each run of 50 batches long to short, a
-        # cyclic curriculum; drone (our corpus) scored 77.9 with it, against 86.6 with random batches before
+        # no transformers length grouping: it emits each run of 50 batches long to short, a cyclic
+        # curriculum (drone 77.9 against 86.6); cfg.length_buckets shuffles the batch order instead
         remove_unused_columns=False,
     )
     time_budget = _time_budget_callback(cfg.max_minutes)
     history, best = ValidationHistory(), {}
-    extra = list(callbacks)
+    average = WeightAverage(model, max(5, budget.ceiling / 5)) if cfg.average_weights else None
+    extra = ([average.callback()] if average else []) + list(callbacks)
     if val:
-        def keep_best(step):  # a copy of the weights, restored after training
-            best["state"] = {k: v.detach().clone() for k, v in model.state_dict().items()}
-
-        scorer = lambda: exact_and_loss(model, tokenizer, [r["input_ids"] for r in val],  # noqa: E731
-                                        [r["labels"] for r in val], codec, max_label + 1)
-        extra.append(make_callback(scorer, budget, cfg.patience, history, keep_best, tolerance=1.0 / len(val)))
+        noised = _encode_rows(noised_copies(val_rows, cfg.seed), tokenizer, codec, domain, syntax, scheme,
+                              cfg.max_source_tokens)
+        extra.append(make_callback(_scorer(model, tokenizer, codec, val, noised, max_label + 1, average), budget,
+                                   cfg.patience, history, lambda step: best.update(state=_weights(model, average)),
+                                   tolerance=1.0 / len(val)))
     trainer_cls = _autocast_trainer(Trainer) if bf16 else Trainer
+    if cfg.length_buckets:
+        trainer_cls = bucketed_trainer(trainer_cls, [len(r["input_ids"]) for r in encoded], cfg.batch_size, cfg.seed)
     trainer = trainer_cls(model=model, args=args, train_dataset=encoded, data_collator=_Batches(tokenizer.pad_token_id),
                           callbacks=[time_budget] + extra)
     t0 = time.monotonic()
     out = trainer.train()
     seconds = time.monotonic() - t0
-    if best:
-        model.load_state_dict(best["state"])
+    if best or average:  # the best checkpoint, else (no validation) the final average
+        model.load_state_dict(best["state"] if best else _weights(model, average))
 
     cfg.out_dir.mkdir(parents=True, exist_ok=True)
     model.generation_config.max_length = max_label + 1

@@ -1,8 +1,8 @@
 """Training sets its own budget: a validation split carved from the training corpus,
-exact match on it during training, the best checkpoint kept, early stopping.
+scored during training, the best checkpoint kept, early stopping.
 
 Why: how many steps a corpus needs depends on its size and on how varied it is
-(pick's 55 rows overfit after ~120 steps, drone's 5,900 want ~500), and a
+(pick's 150 rows overfit after ~100 steps, drone's 5,900 want ~500), and a
 per-corpus table in a benchmark script is something a user does not have.
 So :func:`split_validation` holds out a small part of the training file
 itself, stratified by formula (every formula keeps training rows, and a
@@ -11,6 +11,14 @@ else, in particular no golden data, is ever read.  :func:`auto_budget`
 derives the step floor, ceiling and evaluation interval from the corpus size,
 and :class:`ValidationCallback` scores the model every ``eval_every`` steps
 and stops when ``patience`` evaluations in a row have not improved on the best.
+
+The split is the synthesis' own phrasing, so it is ~100% right after a third
+of the budget and its exact match cannot choose among later checkpoints.
+:func:`noised_copies` gives the same rows with words dropped, swapped and
+misspelt: human commands differ from synthetic ones in just these ways, the
+model's loss on them does not saturate, and it rises again when the model
+starts keying on the exact synthetic wording.  Exact match on the clean split
+guards against an early checkpoint; the loss on the noised copy decides.
 """
 
 from __future__ import annotations
@@ -18,7 +26,7 @@ from __future__ import annotations
 import math
 import random
 from collections import defaultdict
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Sequence
 
 
@@ -51,6 +59,33 @@ def split_validation(examples: Sequence, fraction: float, max_rows: int, seed: i
     train = [ex for ex in examples if id(ex) not in held]
     val = [ex for ex in examples if id(ex) in held]
     return train, val
+
+
+NOISE_DROP, NOISE_SWAP, NOISE_TYPO = 0.15, 0.5, 0.1  # per word, per row, per word (of 4+ letters)
+MIN_NOISED_ROWS = 100  # small splits are noised several times over, for a steadier loss
+
+
+def noised_copies(examples: Sequence, seed: int, min_rows: int = MIN_NOISED_ROWS, max_copies: int = 8) -> list:
+    """The validation rows again, their commands perturbed (each word dropped with p=0.15, one pair
+    of neighbours swapped with p=0.5, letters transposed in a word with p=0.1), same labels;
+    ``ceil(min_rows / n)`` copies of each row (at most ``max_copies``), deterministic under ``seed``."""
+    if not examples:
+        return []
+    rng = random.Random(seed)
+    copies = min(max_copies, max(1, math.ceil(min_rows / len(examples))))
+    return [replace(ex, natural=_noised(ex.natural, rng)) for ex in examples for _ in range(copies)]
+
+
+def _noised(text: str, rng: random.Random) -> str:
+    words = [w for w in text.split() if rng.random() >= NOISE_DROP] or text.split()
+    if len(words) > 2 and rng.random() < NOISE_SWAP:
+        i = rng.randrange(len(words) - 1)
+        words[i], words[i + 1] = words[i + 1], words[i]
+    for i, w in enumerate(words):
+        if len(w) > 3 and rng.random() < NOISE_TYPO:
+            j = rng.randrange(len(w) - 1)
+            words[i] = w[:j] + w[j + 1] + w[j] + w[j + 2:]
+    return " ".join(words)
 
 
 @dataclass(frozen=True)
@@ -87,19 +122,25 @@ class ValidationHistory:
                 "points": [{"step": s, "exact": round(e, 4), "loss": round(l, 4)} for s, e, l in self.points]}
 
 
-def better(exact: float, loss: float, best_exact: float, best_loss: float, tolerance: float = 0.0,
-           max_exact: float = -1.0) -> bool:
-    """Higher exact match wins.  Within ``tolerance`` (one validation row) of the highest exact match
-    seen, a validation loss 2% lower wins: once a synthetic split is (nearly) all right, exact match
-    no longer tells checkpoints apart, and the loss still falls while the model generalises."""
+LOSS_TOLERANCE = 0.05  # a later checkpoint within 5% of the lowest noised loss wins
+
+
+def better(exact: float, loss: float, best_exact: float, min_loss: float, tolerance: float = 0.0,
+           max_exact: float = -1.0, loss_tolerance: float = LOSS_TOLERANCE) -> bool:
+    """Is a later checkpoint better?  Higher exact match wins.  Within ``tolerance`` (one validation
+    row) of the highest exact match seen, the loss on the noised copy decides: a checkpoint within
+    ``loss_tolerance`` of the lowest such loss wins, so on a plateau the latest checkpoint (the
+    furthest along the decaying learning rate) is kept and training goes on; only a loss that has
+    risen (overfitting to the synthetic wording) counts against it.  Drone stopped on a 2% rule at
+    step 345 of 476, on a plateau, and lost 6.7 points on golden-dev against the full schedule."""
     if exact > best_exact + tolerance + 1e-9:
         return True
-    return exact >= max(best_exact, max_exact) - tolerance - 1e-9 and loss < 0.98 * best_loss
+    return exact >= max(best_exact, max_exact) - tolerance - 1e-9 and loss <= (1.0 + loss_tolerance) * min_loss
 
 
 def make_callback(scorer, budget: Budget, patience: int, history: ValidationHistory, on_best,
                   tolerance: float = 0.0):
-    """A ``TrainerCallback`` that calls ``scorer() -> (exact, loss)`` every ``budget.eval_every``
+    """A ``TrainerCallback`` that calls ``scorer() -> (exact, noised loss)`` every ``budget.eval_every``
     steps, ``on_best(step)`` on each new best, and stops training after ``patience`` evaluations
     without one (never before ``budget.floor``)."""
     from transformers import TrainerCallback
@@ -113,9 +154,10 @@ def make_callback(scorer, budget: Budget, patience: int, history: ValidationHist
             if step % budget.eval_every and step < state.max_steps:
                 return control
             exact, loss = scorer()
-            top = max([e for _, e, _ in history.points], default=-1.0)
+            top = max([e for _, e, _ in history.points] + [exact])
+            lowest = min([l for _, e, l in history.points if e >= top - tolerance - 1e-9] + [loss])
             history.points.append((step, exact, loss))
-            if better(exact, loss, history.best_exact, history.best_loss, tolerance, top):
+            if better(exact, loss, history.best_exact, lowest, tolerance, top):
                 history.best_step, history.best_exact, history.best_loss = step, exact, loss
                 self.since_best = 0
                 on_best(step)
@@ -129,8 +171,9 @@ def make_callback(scorer, budget: Budget, patience: int, history: ValidationHist
 
 
 def exact_and_loss(model, tokenizer, sources: list[list[int]], labels: list[list[int]], codec,
-                   max_new_tokens: int, batch_size: int = 64) -> tuple[float, float]:
-    """Greedy exact match (unconstrained, token for token) and mean token loss on encoded rows."""
+                   max_new_tokens: int, batch_size: int = 64, decode: bool = True) -> tuple[float, float]:
+    """Greedy exact match (unconstrained, token for token; 0.0 without ``decode``) and mean token
+    loss on encoded rows."""
     import torch
 
     was_training = model.training
@@ -155,8 +198,9 @@ def exact_and_loss(model, tokenizer, sources: list[list[int]], labels: list[list
                 n_tok = int((lab != -100).sum())
                 loss_sum += float(out.loss) * n_tok
                 tokens += n_tok
-                guesses = _greedy(model, lean, ids, mask, codec, max_new_tokens)
-            hits += sum(g == labels[i] for g, i in zip(guesses, idx))
+                if decode:
+                    guesses = _greedy(model, lean, ids, mask, codec, max_new_tokens)
+                    hits += sum(g == labels[i] for g, i in zip(guesses, idx))
         return hits / max(1, len(sources)), loss_sum / max(1, tokens)
     finally:
         model.train(was_training)

@@ -131,3 +131,25 @@ def test_model_folder_has_a_card_and_no_machine_paths(tiny_embedded):
     assert "## Training data" in card and "codec.vocab" in card
     assert '"/' not in (out / "config.json").read_text()  # no absolute paths
     assert not (out / "training_args.bin").exists()
+
+
+def test_length_buckets_cut_padding_and_keep_batches_in_random_order():
+    import random
+
+    from nl2ltl_ros.translation.train_batches import LengthBuckets
+
+    rng = random.Random(7)
+    lengths = [rng.randint(4, 36) for _ in range(1000)]
+    sampler = LengthBuckets(lengths, batch_size=32, seed=3)
+    epoch0, epoch1 = list(sampler), list(sampler)
+    assert sorted(epoch0) == sorted(epoch1) == list(range(1000)) and epoch0 != epoch1  # permutations, new each epoch
+    assert list(LengthBuckets(lengths, 32, seed=3)) == epoch0  # deterministic under the seed
+
+    def padded(order):
+        return sum(32 * max(lengths[i] for i in order[lo:lo + 32]) for lo in range(0, len(order), 32))
+
+    shuffled = list(range(1000))
+    random.Random(0).shuffle(shuffled)
+    assert padded(epoch0) < 0.8 * padded(shuffled)
+    longest = [max(lengths[i] for i in epoch0[lo:lo + 32]) for lo in range(0, 992, 32)]
+    assert longest != sorted(longest) and longest != sorted(longest, reverse=True)  # no length curriculum

@@ -12,7 +12,8 @@ from nl2ltl_ros.domain import load_domain
 from nl2ltl_ros.translation import TrainConfig, train
 from nl2ltl_ros.translation.data import load_examples
 from nl2ltl_ros.translation.manifest import MANIFEST_NAME
-from nl2ltl_ros.translation.validation import Budget, ValidationHistory, auto_budget, make_callback, split_validation
+from nl2ltl_ros.translation.validation import (Budget, ValidationHistory, auto_budget, make_callback, noised_copies,
+                                               split_validation)
 
 
 @pytest.fixture(scope="module")
@@ -78,16 +79,24 @@ def _run(scores, budget, patience):
 
 def test_early_stopping_triggers_after_patience_evaluations():
     budget = Budget(floor=20, ceiling=100, eval_every=10)
-    scores = [(0.5, 1.0), (0.7, 0.9), (0.7, 0.89), (0.6, 0.8), (0.7, 0.9), (0.69, 0.5)] + [(0.9, 0.1)] * 5
+    scores = [(0.5, 1.0), (0.7, 0.9), (0.7, 0.93), (0.6, 0.8), (0.7, 0.95), (0.69, 0.5)] + [(0.9, 0.1)] * 5
     history, bests, stopped_at = _run(scores, budget, patience=3)
-    # step 20 best (0.7); 30: same exact, loss not 2% lower; 40, 50: worse; patience 3 → stop at 50
-    assert bests == [10, 20] and history.best_step == 20 and history.stopped_early and stopped_at == 50
+    # 20: higher exact; 30: same exact, loss within 5% of the lowest, later wins; 40: worse exact; 50: loss
+    # 6% above the lowest of the top-exact checkpoints; 60: worse exact; patience 3 → stop at 60
+    assert bests == [10, 20, 30] and history.best_step == 30 and history.stopped_early and stopped_at == 60
 
 
-def test_equal_exact_match_is_broken_by_a_lower_loss_and_the_floor_holds():
+def test_a_risen_noised_loss_is_not_kept_and_the_floor_holds():
     budget = Budget(floor=60, ceiling=100, eval_every=10)
-    history, bests, stopped_at = _run([(1.0, 1.0), (1.0, 0.5), (1.0, 0.49)] + [(1.0, 0.49)] * 10, budget, patience=1)
-    assert bests == [10, 20] and stopped_at == 60  # not before the floor
+    history, bests, stopped_at = _run([(1.0, 1.0), (1.0, 0.5), (1.0, 0.6)] + [(1.0, 0.6)] * 10, budget, patience=1)
+    assert bests == [10, 20] and stopped_at == 60  # 30 on is 20% above the best: stop, but not before the floor
+
+
+def test_a_loss_plateau_keeps_the_latest_checkpoint_and_runs_the_whole_schedule():
+    budget = Budget(floor=10, ceiling=60, eval_every=10)
+    history, bests, stopped_at = _run([(1.0, 0.30), (1.0, 0.29), (1.0, 0.30), (1.0, 0.302), (1.0, 0.298),
+                                       (1.0, 0.301)], budget, patience=1)
+    assert bests == [10, 20, 30, 40, 50, 60] and not history.stopped_early and stopped_at == 60
 
 
 def test_budget_grows_with_the_corpus_but_stays_bounded():
@@ -111,8 +120,11 @@ def test_the_saved_model_is_the_best_checkpoint(tmp_path, grouped_corpus):
     dom = ld("drone")
     _, val = split_validation(load_examples(grouped_corpus, dom), 0.25, 400, seed=0)
     rows = _encode_rows(val, tr.tokenizer, tr.codec, dom, "raw", "number_words", 64)
-    exact, loss = exact_and_loss(tr.model, tr.tokenizer, [r["input_ids"] for r in rows], [r["labels"] for r in rows],
-                                 tr.codec, tr.manifest.max_label_tokens + 1)
+    noised = _encode_rows(noised_copies(val, seed=0), tr.tokenizer, tr.codec, dom, "raw", "number_words", 64)
+    exact, _ = exact_and_loss(tr.model, tr.tokenizer, [r["input_ids"] for r in rows], [r["labels"] for r in rows],
+                              tr.codec, tr.manifest.max_label_tokens + 1)
+    _, loss = exact_and_loss(tr.model, tr.tokenizer, [r["input_ids"] for r in noised], [r["labels"] for r in noised],
+                             tr.codec, tr.manifest.max_label_tokens + 1, decode=False)
     assert exact == pytest.approx(v["best_exact"], abs=1e-6) and loss == pytest.approx(v["best_loss"], rel=1e-3)
     assert json.loads((res.model_dir / MANIFEST_NAME).read_text())["training"]["status"] in ("completed", "early_stopped")
 
@@ -137,7 +149,7 @@ def test_training_saves_a_calibration_and_the_translator_uses_it(tmp_path, group
 
 def test_a_saturated_split_is_decided_by_the_loss_within_one_row():
     budget = Budget(floor=10, ceiling=100, eval_every=10)
-    scores = [(0.9, 0.5), (1.0, 0.3), (0.99, 0.2), (0.99, 0.1), (0.98, 0.05), (0.99, 0.099), (0.99, 0.1)]
+    scores = [(0.9, 0.5), (1.0, 0.3), (0.99, 0.2), (0.99, 0.1), (0.98, 0.05), (0.99, 0.104), (0.99, 0.2), (0.99, 0.2)]
     it = iter(scores)
     history, bests = ValidationHistory(), []
     cb = make_callback(lambda: next(it), budget, 2, history, bests.append, tolerance=0.01)
@@ -147,5 +159,39 @@ def test_a_saturated_split_is_decided_by_the_loss_within_one_row():
         cb.on_step_end(None, state, control)
         if control.should_training_stop:
             break
-    # 30, 40: one row below the top (1.0) with a lower loss; 50: two rows below; 60: loss not 2% lower
-    assert bests == [10, 20, 30, 40] and state.global_step == 60
+    # 30, 40: one row below the top (1.0) with a lower loss; 50: two rows below, its loss does not count;
+    # 60: within 5% of the lowest eligible loss (40's); 70, 80: risen, patience 2
+    assert bests == [10, 20, 30, 40, 60] and state.global_step == 80
+
+
+def test_noised_copies_keep_the_labels_and_perturb_the_wording(drone_syn_aug):
+    rows = drone_syn_aug[:30]
+    noised = noised_copies(rows, seed=0, min_rows=100)
+    assert len(noised) == 30 * 4 and noised == noised_copies(rows, seed=0, min_rows=100)  # ceil(100/30) copies
+    assert [n.formula for n in noised] == [r.formula for r in rows for _ in range(4)]
+    changed = sum(n.natural != r.natural for n, r in zip(noised, [r for r in rows for _ in range(4)]))
+    assert changed > 0.7 * len(noised)
+    assert all(n.natural.strip() for n in noised)  # never an empty command
+
+
+def test_weight_average_is_scored_and_kept_but_training_continues_on_the_raw_weights():
+    import torch
+
+    from nl2ltl_ros.translation.train_average import WeightAverage
+
+    model = torch.nn.Linear(2, 1, bias=False)
+    with torch.no_grad():
+        model.weight.fill_(0.0)
+    avg = WeightAverage(model, horizon=4)
+    for _ in range(50):  # the weights jump to 1: the average follows, lagging
+        with torch.no_grad():
+            model.weight.fill_(1.0)
+        avg.update()
+    lagging = avg.avg["weight"][0, 0].item()
+    assert 0.99 < lagging < 1.0
+    with torch.no_grad():
+        model.weight.fill_(3.0)
+    with avg.swapped_in() as m:
+        assert m.weight[0, 0].item() == pytest.approx(lagging)
+    assert model.weight[0, 0].item() == 3.0  # restored after scoring
+    assert avg.state_dict()["weight"][0, 0].item() == pytest.approx(lagging) and model.weight[0, 0].item() == 3.0
