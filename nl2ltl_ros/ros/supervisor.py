@@ -79,8 +79,11 @@ class Supervisor:
             self._say(f"{c.name} (pid {old}) exited with code {code}; restarted it as pid {c.proc.pid}")
         return None
 
-    def stop(self, timeout: float = 15.0) -> list[int]:
-        """SIGINT every child (the nodes shut down cleanly), then kill what is left; exit codes."""
+    def stop(self, timeout: float = 60.0) -> list[int]:
+        """SIGINT every child (the nodes shut down cleanly), then kill what is left; exit codes.
+
+        ``timeout`` is generous: translator_node's interpreter takes 11-12 s to exit after its
+        clean shutdown (garbage-collecting torch) at load average 7-9 on 2 cores."""
         for c in self.children:
             if c.proc is not None and c.proc.poll() is None:
                 c.proc.send_signal(signal.SIGINT)

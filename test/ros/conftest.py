@@ -30,7 +30,7 @@ except ImportError:  # no ROS 2 here: skip this folder instead of failing collec
 
 CLI = [sys.executable, "-m", "nl2ltl_ros.cli"]
 WAIT_S = 60.0  # how long a test waits for what must come (discovery, an answer, a process starting)
-STOP_S = 60.0  # how long a process gets to stop on Ctrl-C
+STOP_S = 120.0  # how long a process gets to stop on Ctrl-C (a supervisor: 60 s per child)
 
 
 def wait_until(pred, timeout: float = WAIT_S, every: float = 0.05) -> bool:

@@ -17,7 +17,9 @@ def flight(session_factory, tmp_path):
     """FakeTranslator (a table, no model) + the real planner at T=12 (6 s flights) + sim + monitor."""
     from rclpy.parameter import Parameter
 
-    params = write_params(tmp_path / "p.yaml", "planner_node", horizon=12, dt=0.5, time_limit=20.0)
+    # odom_timeout 30 s: on a loaded machine the latest odometry may be more than the default 1 s old
+    params = write_params(tmp_path / "p.yaml", "planner_node", horizon=12, dt=0.5, time_limit=30.0,
+                          odom_timeout=30.0)
     s = session_factory(planner_params=str(params), real_planner=True)
     watcher = add_flight_nodes(s, sim_overrides=[Parameter("rate", value=30.0)])
     assert watcher.wait_odom(WAIT_S, count=3), "sim_node publishes no odom"
@@ -104,7 +106,7 @@ def test_demo_mission_three_legs_each_from_the_drone_and_satisfied(tmp_path):
     rrd = tmp_path / "mission.rrd"
     legs = ("swing by landmark 1 before ending up in the red room", "visit the blue room", "go to the red room")
     code, rows = run_demo(model_dir=None, translator=FakeTranslator(), commands=legs, rrd=rrd, max_minutes=None,
-                          horizon=16, time_limit=20.0, log=lambda *_: None)
+                          horizon=16, time_limit=30.0, log=lambda *_: None)
     assert code == 0, [(r["command"], r["plan"], r["verdict"]) for r in rows]
     assert [r["verdict"] for r in rows] == ["satisfied"] * 3
     assert [r["start_source"] for r in rows] == ["odom"] * 3

@@ -20,7 +20,7 @@ def test_bringup_sim_flies_and_monitors_from_odometry(mode, bringup, tiny_model,
     from nl2ltl_ros.ros.qos import latched_qos
 
     tp = write_params(tmp_path / "t.yaml", "translator_node", model_dir=str(tiny_model))
-    pp = write_params(tmp_path / "p.yaml", "planner_node", horizon=12, time_limit=10.0)
+    pp = write_params(tmp_path / "p.yaml", "planner_node", horizon=12, time_limit=30.0, odom_timeout=30.0)
     b = bringup("--sim", "--translator-params", str(tp), "--planner-params", str(pp), *mode)
     s = Session(nodes=(), client=True)
     watcher = MonitorWatcher(context=s.context)

@@ -40,7 +40,7 @@ def test_command_to_formula_to_path_with_fakes(session_factory):
 
 
 def test_real_planner_path_satisfies_the_formula(session_factory, tmp_path):
-    params = write_params(tmp_path / "p.yaml", "planner_node", horizon=16, time_limit=10.0)
+    params = write_params(tmp_path / "p.yaml", "planner_node", horizon=16, time_limit=30.0)
     s = session_factory(planner_params=str(params), real_planner=True)
     i = s.client.send("swing by landmark 1 before ending up in the red room")
     a = s.client.wait(i, 2 * WAIT_S)

@@ -33,7 +33,7 @@ def test_two_namespaced_robots_each_plan_with_their_own_params_file(session_fact
     robots = {"/r1": 10, "/r2": 14}
     sessions = {ns: session_factory(namespace=ns, real_planner=True,
                                     planner_params=str(_wildcard_params(tmp_path / f"{ns[1:]}.yaml", horizon=T,
-                                                                        time_limit=10.0)))
+                                                                        time_limit=30.0)))
                 for ns, T in robots.items()}
     assert sessions["/r1"].planner_node.get_fully_qualified_name() == "/r1/planner_node"
     ids = {ns: s.client.send("visit the blue room") for ns, s in sessions.items()}
@@ -47,7 +47,7 @@ def test_two_namespaced_robots_each_plan_with_their_own_params_file(session_fact
 
 @pytest.mark.timeout(400)
 def test_planner_process_survives_a_latched_bad_sample_and_a_restart(tmp_path):
-    pp = _wildcard_params(tmp_path / "p.yaml", horizon=10, time_limit=5.0)
+    pp = _wildcard_params(tmp_path / "p.yaml", horizon=10, time_limit=30.0)
     bad = ('{"id":"bad1","command":"c","status":"ok","ltl":"F \\ud800","canonical":"","confidence":1,'
            '"candidates":[],"model":"","latency_ms":0,"error":null}')
     with Session(nodes=()) as s:

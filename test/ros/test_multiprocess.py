@@ -62,7 +62,7 @@ class Procs:
 def procs(tmp_path, tiny_model):
     tp = write_params(tmp_path / "translator.yaml", "translator_node", model_dir=str(tiny_model),
                       confidence_threshold=0.0)
-    pp = write_params(tmp_path / "planner.yaml", "planner_node", horizon=16, time_limit=10.0)
+    pp = write_params(tmp_path / "planner.yaml", "planner_node", horizon=16, time_limit=30.0)
     ps = Procs(tmp_path, tp, pp)
     yield ps
     ps.stop_all()

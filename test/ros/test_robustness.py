@@ -66,7 +66,7 @@ def test_bad_command_corpus(session_factory):
 def test_bad_formula_corpus(session_factory):
     from nl2ltl_ros.planning import Planner, PlannerConfig
 
-    s = session_factory(nodes=("planner",), planner=Planner(PlannerConfig(horizon=10, time_limit=5.0)))
+    s = session_factory(nodes=("planner",), planner=Planner(PlannerConfig(horizon=10, time_limit=30.0)))
     pub = s.client.create_publisher(String, "ltl", latched_qos())
     cases = [
         ("F kitchen", "error", "unknown atomic proposition"),
