@@ -5,10 +5,10 @@ reports p50/p90 latency for beams 1/5/10 under trie, grammar and unconstrained
 decoding, plus the trie's overhead over unconstrained decoding at the same beam.
 Targets (issue 4): p50 <= 30 ms at beam 1; trie overhead <= 10%.  Each setting is timed on
 both decoding paths (the embedded model's lean search, and ``generate``).  Then, with the
-translator's default settings (``TranslatorConfig()``: trie, beam 5, 1 thread), the p50 of a
-single command and the throughput of ``translate_batch`` (length-sorted batches, what
+translator's default settings (``TranslatorConfig()``: trie, beam 5, 1 thread, precision auto), the
+p50 of a single command and the throughput of ``translate_batch`` (length-sorted batches, what
 ``translate --input`` and ``evaluate`` use) over all golden-dev commands (issue 13 targets:
-p50 <= 30 ms, >= 200 commands/s).
+p50 <= 30 ms, >= 200 commands/s), beside the same in float32 with how many top answers agree.
 
     python benchmarks/translator_latency.py --model ~/.cache/nl2ltl_ros/table1/drone-syn-aug-raw
 """
@@ -28,7 +28,7 @@ REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
 from nl2ltl_ros.translation import Translator, TranslatorConfig  # noqa: E402
-from nl2ltl_ros.translation.data import read_jsonl  # noqa: E402
+from nl2ltl_ros.translation.data import load_examples  # noqa: E402
 
 
 def pct(xs, q):
@@ -36,26 +36,54 @@ def pct(xs, q):
     return xs[min(len(xs) - 1, int(q * len(xs)))]
 
 
-def defaults(model, texts, all_texts) -> dict:
-    """Single-command latency and batched throughput with ``TranslatorConfig()`` as a user gets it."""
-    tr = Translator.load(model, TranslatorConfig())
-    tr.translate_batch(texts[:5])
-    ms, alone = [], []
+def _singles(tr, texts) -> tuple[list, list, list]:
+    """Each command alone, as the ROS node translates: (results, wall ms, CPU ms)."""
+    out, ms, cpu = [], [], []
     for t in texts:
-        t0 = time.perf_counter()
-        alone.append(tr.translate(t))
+        t0, c0 = time.perf_counter(), time.process_time()
+        out.append(tr.translate(t))
         ms.append(1000 * (time.perf_counter() - t0))
+        cpu.append(1000 * (time.process_time() - c0))
+    return out, ms, cpu
+
+
+def _batched(tr, texts) -> tuple[list, float]:
     t0 = time.perf_counter()
-    batch = tr.translate_batch(all_texts)
-    per_s = len(all_texts) / (time.perf_counter() - t0)
-    agrees = sum(a.formula == b.formula for a, b in zip(alone, batch))
+    out = tr.translate_batch(texts)
+    return out, len(texts) / (time.perf_counter() - t0)
+
+
+def defaults(model, texts, examples) -> dict:
+    """Single-command latency and batched throughput with ``TranslatorConfig()`` as a user gets it,
+    beside the same with float32 arithmetic (the reference answers), measured in the same run."""
+    all_texts = [e.natural for e in examples]
+    tr = Translator.load(model, TranslatorConfig())
+    tr.translate_batch(all_texts[:64])  # warm-up: oneDNN kernels for the common shapes, constraint caches
+    alone, ms, cpu = _singles(tr, texts)
+    tr.rechecked = 0
+    batch, per_s = _batched(tr, all_texts)
+    rechecked = tr.rechecked
     greedy = Translator.load(model, TranslatorConfig(beam_size=1, top_k=1))
-    t0 = time.perf_counter()
-    greedy.translate_batch(all_texts)
-    per_s1 = len(all_texts) / (time.perf_counter() - t0)
-    return {"single_p50_ms": round(statistics.median(ms), 2), "single_p90_ms": round(pct(ms, 0.9), 2),
+    greedy.translate_batch(all_texts[:64])
+    _, per_s1 = _batched(greedy, all_texts)
+    ref = Translator.load(model, TranslatorConfig(precision="float32"))
+    ref.translate_batch(all_texts[:64])
+    _, ms32, cpu32 = _singles(ref, texts)
+    batch32, per_s32 = _batched(ref, all_texts)
+    exact = sum(r.formula == e.formula for r, e in zip(batch, examples))
+    exact32 = sum(r.formula == e.formula for r, e in zip(batch32, examples))
+    return {"precision": tr.precision, "recheck_margin": tr.config.recheck_margin,
+            "single_p50_ms": round(statistics.median(ms), 2), "single_p90_ms": round(pct(ms, 0.9), 2),
+            "single_p50_cpu_ms": round(statistics.median(cpu), 2),
             "batch_n": len(all_texts), "batch_size": tr.config.batch_size, "batch_cmd_per_s": round(per_s, 1),
-            "batch_beam1_cmd_per_s": round(per_s1, 1), "batch_agrees": f"{agrees} / {len(alone)}"}
+            "batch_rechecked_in_float32": rechecked,
+            "batch_beam1_cmd_per_s": round(per_s1, 1),
+            "batch_agrees": f"{sum(a.formula == b.formula for a, b in zip(alone, batch))} / {len(alone)}",
+            "float32_single_p50_ms": round(statistics.median(ms32), 2),
+            "float32_single_p50_cpu_ms": round(statistics.median(cpu32), 2),
+            "float32_batch_cmd_per_s": round(per_s32, 1),
+            "top1_equal_to_float32": f"{sum(a.formula == b.formula for a, b in zip(batch, batch32))} / {len(batch)}",
+            "exact": round(100 * exact / len(examples), 2), "float32_exact": round(100 * exact32 / len(examples), 2)}
 
 
 def main() -> int:
@@ -75,8 +103,8 @@ def main() -> int:
     torch.set_num_threads(args.threads)
 
     probe = Translator.load(args.model, TranslatorConfig(beam_size=1, top_k=1))
-    rows = read_jsonl(args.datasets / probe.domain.name / "golden-dev.jsonl")
-    texts = [r["natural"] for r in rows][: args.n]
+    examples = load_examples(args.datasets / probe.domain.name / "golden-dev.jsonl", probe.domain)
+    texts = [e.natural for e in examples][: args.n]
     out = {"model": str(args.model), "n": len(texts), "load_average_start": os.getloadavg(), "settings": []}
     # every setting runs twice: the lean forward pass and search (the default) and plain ``generate``
     settings = [] if args.defaults_only else [(b, d, lean) for b in args.beams for d in args.decodings
@@ -99,7 +127,7 @@ def main() -> int:
                                 "p90_ms": round(pct(ms, 0.9), 2), "mean_ms": round(statistics.mean(ms), 2)})
         bar.update(1)
     bar.close()
-    out["defaults"] = defaults(args.model, texts, [r["natural"] for r in rows])
+    out["defaults"] = defaults(args.model, texts, examples)
     out["load_average_end"] = os.getloadavg()
     lines = ["| beam | decoding | path | p50 wall ms | p90 wall ms | p50 CPU ms (1 thread) | overhead vs none (p50 CPU) |",
              "|---|---|---|---|---|---|---|"]
@@ -111,12 +139,18 @@ def main() -> int:
         lines.append(f"| {s['beam']} | {s['decoding']} | {s['path']} | {s['p50_ms']} | {s['p90_ms']} "
                      f"| {s['p50_cpu_ms']} | {over} |")
     d = out["defaults"]
-    lines += ["", "| default settings (trie, beam 5, 1 thread) | value |", "|---|---|",
-              f"| single command p50 / p90 wall | {d['single_p50_ms']} / {d['single_p90_ms']} ms |",
+    lines += ["", f"| default settings (trie, beam 5, 1 thread, precision auto = {d['precision']}) | default | float32 |",
+              "|---|---|---|",
+              f"| single command p50 wall | {d['single_p50_ms']} ms (p90 {d['single_p90_ms']}) | {d['float32_single_p50_ms']} ms |",
+              f"| single command p50 CPU | {d['single_p50_cpu_ms']} ms | {d['float32_single_p50_cpu_ms']} ms |",
               f"| batched (translate_batch, {d['batch_n']} commands, batch {d['batch_size']}) | "
-              f"{d['batch_cmd_per_s']} commands/s |",
-              f"| batched, beam 1 | {d['batch_beam1_cmd_per_s']} commands/s |",
-              f"| batched answers equal to one-at-a-time answers | {d['batch_agrees']} |"]
+              f"{d['batch_cmd_per_s']} commands/s | {d['float32_batch_cmd_per_s']} commands/s |",
+              f"| batched, beam 1 | {d['batch_beam1_cmd_per_s']} commands/s | |",
+              f"| near ties decoded again in float32 (margin {d['recheck_margin']} nats) | "
+              f"{d['batch_rechecked_in_float32']} / {d['batch_n']} | |",
+              f"| top answers equal to float32's | {d['top1_equal_to_float32']} | |",
+              f"| exact match on golden-dev | {d['exact']} % | {d['float32_exact']} % |",
+              f"| batched answers equal to one-at-a-time answers | {d['batch_agrees']} | |"]
     lines.append(f"\nModel {args.model.name}, {len(texts)} golden-dev commands one at a time, {args.threads} torch "
                  f"thread(s); load average {out['load_average_start'][0]:.1f} → {out['load_average_end'][0]:.1f} "
                  "(other jobs share the 2 cores).")

@@ -148,12 +148,18 @@ class TranslatorConfig:
     # ``generate`` (same beams and scores, about 1.6x faster); False forces ``generate``.
     lean_decoding: bool = field(default=True, metadata=meta(
         "The embedded model decodes without generate (same answers, faster)", read_only=True))
-    # The lean path's arithmetic.  auto: bfloat16 on CPUs with AMX/AVX512-BF16 (oneDNN matmuls on
-    # packed weights, 2-5x faster than float32; on drone golden-dev 2 of 1,262 top answers differed
-    # from float32, both near ties below the clarify threshold), float32 elsewhere.
+    # The lean path's arithmetic.  bfloat16: oneDNN matmuls on packed weights, 2-5x faster than
+    # float32 on CPUs with AMX/AVX512-BF16; alone it turned 0-4 top answers per Table I model
+    # (of 144-1,262), all near ties.  auto: there, bfloat16 with the near ties (the best two formulas
+    # within recheck_margin nats) decoded again in float32 at beams > 1; float32 elsewhere.
     precision: str = field(default="auto", metadata=meta(
-        "Lean decoding arithmetic: auto (bfloat16 where the CPU has fast bfloat16, else float32), "
-        "float32, bfloat16", choices=["auto", "float32", "bfloat16"], read_only=True))
+        "Lean decoding arithmetic: auto (bfloat16 where the CPU has fast bfloat16, near ties rechecked "
+        "in float32; else float32), float32, bfloat16", choices=["auto", "float32", "bfloat16"], read_only=True))
+    # bfloat16 moved candidate scores by at most 0.27 nats on golden-dev (p99 0.1); 3-8% of commands
+    # are this close and take the float32 answer
+    recheck_margin: float = field(default=0.5, metadata=meta(
+        "auto precision: answers whose best two formulas are within this many nats are decoded again in float32",
+        0.0, 100.0, read_only=True))
 
     def validate(self) -> "TranslatorConfig":
         DecodingMode(self.decoding)

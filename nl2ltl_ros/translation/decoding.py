@@ -13,6 +13,7 @@ without ``generate``'s per-step overhead.
 
 from __future__ import annotations
 
+import functools
 from typing import Optional
 
 from .constraints import TokenConstraint
@@ -59,6 +60,19 @@ def generate_beams(model, tokenizer, codec: LabelCodec, texts: list[str], *, con
     return results
 
 
+def _inference(search):
+    """Run ``search`` in inference mode, entered once (a step entered it once per call before)."""
+    @functools.wraps(search)
+    def run(*args, **kwargs):
+        import torch
+
+        with torch.inference_mode():
+            return search(*args, **kwargs)
+
+    return run
+
+
+@_inference
 def greedy_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Optional[TokenConstraint],
                 max_new_tokens: int, max_source_tokens: int) -> list[tuple[list[int], float]]:
     """One command, beam 1: [(token ids up to and including EOS, log-probability)]."""
@@ -84,6 +98,7 @@ def greedy_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Op
     return [(out, score)]
 
 
+@_inference
 def beam_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Optional[TokenConstraint],
               beam_size: int, max_new_tokens: int, max_source_tokens: int) -> list[tuple[list[int], float]]:
     """One command, beam search over :class:`~.lean_bert.LeanBert2Bert`: ``generate``'s beam search

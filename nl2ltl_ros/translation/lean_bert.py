@@ -117,7 +117,7 @@ class _Layer:
 
 
 def _norm(x, ln):
-    return F.layer_norm(x, x.shape[-1:], ln[0], ln[1], ln[2])
+    return torch.layer_norm(x, x.shape[-1:], ln[0], ln[1], ln[2])  # not F.layer_norm: its checks cost per call
 
 
 def _split(t: torch.Tensor, heads: int) -> torch.Tensor:
@@ -197,9 +197,14 @@ class LeanBert2Bert:
         keep = attention_mask.bool()[:, None, None, :]  # (N, 1, 1, S)
         return LeanDecodingState(self._encode(input_ids, keep), keep, rows_per_command)  # per command, not per row
 
-    @torch.inference_mode()
     def step(self, state: "LeanDecodingState", tokens: torch.Tensor) -> torch.Tensor:
         """Feed ``tokens (B,)`` at the next position; log-probabilities (B, vocab) of what follows."""
+        if torch.is_inference_mode_enabled():  # the searches enter it once, not once per step
+            return self._step(state, tokens)
+        with torch.inference_mode():
+            return self._step(state, tokens)
+
+    def _step(self, state: "LeanDecodingState", tokens: torch.Tensor) -> torch.Tensor:
         x = _embed(self._dec_emb, tokens[:, None], state.length)  # (B, 1, H)
         b = x.shape[0]
         for i, L in enumerate(self._dec):

@@ -46,7 +46,7 @@ class Translator:
         grammar = DecodingMode(self.config.decoding) is not DecodingMode.TRIE
         # grammar/none outputs may be longer than any enumerated formula
         self.max_new_tokens = manifest.max_label_tokens * (2 if grammar else 1) + 1
-        self._lean = None
+        self._lean = self._recheck = None
         self.precision = "float32"  # what the lean path computes in ("float32" for generate)
         # the lean beam search reproduces generate's at length penalty 0 (the default) only
         if self.config.lean_decoding and (self.config.beam_size == 1 or self.config.length_penalty == 0):
@@ -56,6 +56,9 @@ class Translator:
                 dtype = resolve_dtype(self.config.precision)
                 self._lean = LeanBert2Bert(model, dtype)
                 self.precision = str(dtype).removeprefix("torch.")
+                if self.config.precision == "auto" and self.precision == "bfloat16" and self.config.beam_size > 1:
+                    self._recheck = LeanBert2Bert(model)  # float32, for near ties (see _decode_checked)
+        self.rechecked = 0  # commands decoded again in float32 (auto precision), for the benchmarks
         self._lock = threading.Lock()
         self._reads: dict = {}  # beam token ids -> (text, formula, ltl), see _read
         cal = manifest.calibration or {}
@@ -131,13 +134,15 @@ class Translator:
         ]
         inputs = {i: normalize_command(cleaned[i][0], self.manifest.input_normalization)
                   for i, r in enumerate(results) if r is None}
-        todo = sorted(inputs, key=lambda i: len(self.tokenizer.tokenize(inputs[i])))
+        todo = list(inputs)
+        if len(todo) > 1:  # one command needs no order (and no second tokenization)
+            todo.sort(key=lambda i: len(self.tokenizer.tokenize(inputs[i])))
         for lo in range(0, len(todo), size):
             chunk = todo[lo : lo + size]
             t0 = time.perf_counter()
             try:
                 with self._lock:
-                    beams = self._decode([inputs[i] for i in chunk])
+                    beams = self._decode_checked([inputs[i] for i in chunk])
             except Exception as e:  # noqa: BLE001 - translate never raises
                 for i in chunk:
                     results[i] = TranslationResult(TranslationStatus.ERROR, cleaned[i][0], self.name,
@@ -148,20 +153,39 @@ class Translator:
                 results[i] = self._result(cleaned[i][0], b, ms)
         return results  # type: ignore[return-value]
 
-    def _decode(self, inputs: list[str]) -> list:
+    def _decode_checked(self, inputs: list[str]) -> list:
+        """Beams of each input.  With auto precision the search runs in bfloat16, and a command whose
+        two best formulas are within ``recheck_margin`` nats is decoded again in float32 and takes that
+        answer: bfloat16 moved scores by up to 0.27 nats on golden-dev, so only near ties can turn."""
+        beams = self._decode(inputs)
+        if self._recheck is not None:
+            close = [j for j, b in enumerate(beams) if self._near_tie(b)]
+            if close:
+                again = self._decode([inputs[j] for j in close], self._recheck)
+                for j, b in zip(close, again):
+                    beams[j] = b
+                self.rechecked += len(close)
+        return beams
+
+    def _near_tie(self, beams) -> bool:
+        cands = self._candidates(beams)
+        return len(cands) > 1 and cands[0].score - cands[1].score < self.config.recheck_margin
+
+    def _decode(self, inputs: list[str], lean=None) -> list:
         c = self.config
+        lean = lean or self._lean
         common = dict(constraint=self.constraint, max_new_tokens=self.max_new_tokens,
                       max_source_tokens=c.max_source_tokens)
-        if self._lean is not None and len(inputs) > 1:
+        if lean is not None and len(inputs) > 1:
             from .batch_decoding import beam_batch, greedy_batch  # imports torch: only when used
 
             if c.beam_size == 1:
-                return greedy_batch(self._lean, self.tokenizer, self.codec, inputs, **common)
-            return beam_batch(self._lean, self.tokenizer, self.codec, inputs, beam_size=c.beam_size, **common)
-        if self._lean is not None:
+                return greedy_batch(lean, self.tokenizer, self.codec, inputs, **common)
+            return beam_batch(lean, self.tokenizer, self.codec, inputs, beam_size=c.beam_size, **common)
+        if lean is not None:
             if c.beam_size == 1:
-                return [greedy_lean(self._lean, self.tokenizer, self.codec, inputs[0], **common)]
-            return [beam_lean(self._lean, self.tokenizer, self.codec, inputs[0], beam_size=c.beam_size, **common)]
+                return [greedy_lean(lean, self.tokenizer, self.codec, inputs[0], **common)]
+            return [beam_lean(lean, self.tokenizer, self.codec, inputs[0], beam_size=c.beam_size, **common)]
         return generate_beams(self.model, self.tokenizer, self.codec, inputs, beam_size=c.beam_size,
                               length_penalty=c.length_penalty, **common)
 

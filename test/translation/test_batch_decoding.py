@@ -57,3 +57,20 @@ def test_translate_batch_keeps_order_and_answers(tiny_embedded):
         assert got.formula == alone.formula and got.status is alone.status
         assert [c.text for c in got.candidates] == [c.text for c in alone.candidates]
         assert got.confidence == pytest.approx(alone.confidence, abs=1e-3)
+
+
+def test_bfloat16_padded_batch_rows_follow_one_at_a_time(random_bert2bert):
+    """In bfloat16 too, a padded batch row computes its command's distributions (padding masked out)."""
+    import torch
+
+    model, tok, codec, _ = random_bert2bert
+    lean = LeanBert2Bert(model, torch.bfloat16)
+    enc = tok(COMMANDS, padding=True, truncation=True, max_length=64, return_tensors="pt")
+    batch = lean.start_batch(enc["input_ids"], enc["attention_mask"], 1)
+    alone = [lean.start(tok(t, truncation=True, max_length=64, return_tensors="pt")["input_ids"][0]) for t in COMMANDS]
+    tokens = torch.full((len(COMMANDS),), codec.start_id)
+    for _ in range(8):
+        together = lean.step(batch, tokens)
+        one = torch.cat([lean.step(s, tokens[i : i + 1]) for i, s in enumerate(alone)])
+        assert float((together.exp() - one.exp()).abs().max()) < 0.1
+        tokens = one.argmax(-1)

@@ -84,3 +84,83 @@ def test_lean_beam_search_matches_generate(random_bert2bert, decoding, beam):
         for (g_ids, g_score), (w_ids, w_score) in zip(got, want):
             assert _upto_eos(g_ids, codec.eos_id) == _upto_eos(w_ids, codec.eos_id), text
             assert g_score == pytest.approx(w_score, abs=1e-3)
+
+
+def _probability_gap(ref, other, tok, codec, text, steps=8) -> float:
+    """Largest difference of next-token probabilities along ref's greedy path, 3 rows stepped together."""
+    import torch
+
+    ids = tok(text, truncation=True, max_length=32, return_tensors="pt")["input_ids"][0]
+    a, b = ref.start(ids), other.start(ids)
+    tokens, gap = torch.tensor([codec.start_id, 5, 7]), 0.0
+    for _ in range(steps):
+        la, lb = ref.step(a, tokens), other.step(b, tokens)
+        gap = max(gap, float((la.exp() - lb.exp()).abs().max()))
+        tokens = la.argmax(-1)
+    return gap
+
+
+def test_bfloat16_computes_the_float32_model(random_bert2bert):
+    """bfloat16 (oneDNN packed weights, fused GELU where available) stays within rounding of float32:
+    0.04 at most on this model, where dropping one GELU moves a probability by 0.88."""
+    import torch
+
+    model, tok, codec, _ = random_bert2bert
+    ref, half = LeanBert2Bert(model), LeanBert2Bert(model, torch.bfloat16)
+    assert half.dtype == torch.bfloat16
+    for text in COMMANDS:
+        assert _probability_gap(ref, half, tok, codec, text) < 0.1, text
+    broken = LeanBert2Bert(model, torch.bfloat16)
+    broken._dec[0].ff1.gelu = False  # the check can see a wrong layer
+    assert max(_probability_gap(ref, broken, tok, codec, t) for t in COMMANDS) > 0.3
+
+
+def test_precision_setting():
+    import torch
+
+    from nl2ltl_ros.translation.lean_bert import cpu_has_fast_bf16, resolve_dtype
+
+    assert resolve_dtype("float32") == torch.float32 and resolve_dtype("bfloat16") == torch.bfloat16
+    assert resolve_dtype("auto") == (torch.bfloat16 if cpu_has_fast_bf16() else torch.float32)
+    with pytest.raises(ValueError, match="precision"):
+        resolve_dtype("fp16")
+    with pytest.raises(ValueError, match="precision"):
+        TranslatorConfig(precision="fp16").validate()
+
+
+def test_translator_reports_its_precision(tiny_embedded):
+    out, _ = tiny_embedded
+    assert Translator.load(out, TranslatorConfig(precision="bfloat16", beam_size=1, top_k=1)).precision == "bfloat16"
+    assert Translator.load(out, TranslatorConfig(precision="float32", beam_size=1, top_k=1)).precision == "float32"
+    slow = Translator.load(out, TranslatorConfig(precision="bfloat16", lean_decoding=False, beam_size=1, top_k=1))
+    assert slow.precision == "float32"  # generate runs the float32 model
+
+
+def test_auto_precision_takes_float32_answers_for_near_ties(tiny_embedded):
+    """auto: the bfloat16 answer, except where its two best formulas are within recheck_margin nats:
+    then the float32 answer (the command is decoded again in float32)."""
+    from nl2ltl_ros.translation.lean_bert import cpu_has_fast_bf16
+
+    out, _ = tiny_embedded
+    cfg = dict(beam_size=4, top_k=4, confidence_threshold=0.0)
+    if not cpu_has_fast_bf16():
+        auto = Translator.load(out, TranslatorConfig(**cfg))
+        assert auto.precision == "float32" and auto._recheck is None
+        return
+    texts = COMMANDS + ["go to the red room", "the orange room then landmark 2", "avoid the green room"]
+    ref = Translator.load(out, TranslatorConfig(**cfg, precision="float32"))
+    half = Translator.load(out, TranslatorConfig(**cfg, precision="bfloat16"))
+    halves = [half.translate(t) for t in texts]
+    gaps = [r.candidates[0].score - r.candidates[1].score if len(r.candidates) > 1 else 1e9 for r in halves]
+    ordered = sorted(g for g in gaps if g < 50)  # not the gaps to unfinished (-1e9) beams
+    assert len(ordered) >= 2
+    cut = max(range(1, len(ordered)), key=lambda i: ordered[i] - ordered[i - 1])  # widest split of the gaps
+    margin = (ordered[cut - 1] + ordered[cut]) / 2
+    auto = Translator.load(out, TranslatorConfig(**cfg, recheck_margin=margin))
+    assert auto.precision == "bfloat16"
+    for text, gap, h in zip(texts, gaps, halves):
+        want = ref.translate(text) if gap < margin else h
+        got = auto.translate(text)
+        assert (got.raw, [c.text for c in got.candidates]) == (want.raw, [c.text for c in want.candidates]), text
+        assert got.confidence == pytest.approx(want.confidence, abs=1e-6)
+    assert auto.rechecked == sum(g < margin for g in gaps) > 0
