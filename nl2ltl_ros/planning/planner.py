@@ -40,7 +40,7 @@ from .world import World, load_world
 
 # A coarse plan with no incumbent in its share (a loaded machine) gets this share of the time
 # limit once more: its MILP has a quarter of the full one's binaries, so it is the better bet.
-COARSE_RETRY_SHARE = 0.15
+COARSE_RETRY_SHARE = 0.3
 
 
 class PlanError(Exception):
@@ -161,8 +161,8 @@ class Planner:
                 note = f" (coarse plan: {coarse.status.value})"
                 continue
             hover = coarse.loop_index == ccfg.horizon - 1
-            # the fine passes get their share, and what the coarse plan left of its own
-            share = min(deadline, max(shortcut_end, time.perf_counter() + cfg.refine_time_share * cfg.time_limit))
+            # the fine passes get their share, and what the coarse plan left of its own, but at least half
+            share = min(deadline, max(shortcut_end, time.perf_counter() + 0.5 * cfg.refine_time_share * cfg.time_limit))
             best = self._seed(formula, cfg, x0, hover, coarse, share, timing)
             if best is not None:
                 return _Attempt(self._improve(formula, cfg, x0, hover, best, share, timing), hover, refined=True)
