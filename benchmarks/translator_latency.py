@@ -47,10 +47,11 @@ def _singles(tr, texts) -> tuple[list, list, list]:
     return out, ms, cpu
 
 
-def _batched(tr, texts) -> tuple[list, float]:
-    t0 = time.perf_counter()
+def _batched(tr, texts) -> tuple[list, float, float]:
+    """(results, commands per wall second, commands per CPU second of this process)."""
+    t0, c0 = time.perf_counter(), time.process_time()
     out = tr.translate_batch(texts)
-    return out, len(texts) / (time.perf_counter() - t0)
+    return out, len(texts) / (time.perf_counter() - t0), len(texts) / (time.process_time() - c0)
 
 
 def defaults(model, texts, examples) -> dict:
@@ -61,27 +62,27 @@ def defaults(model, texts, examples) -> dict:
     tr.translate_batch(all_texts[:64])  # warm-up: oneDNN kernels for the common shapes, constraint caches
     alone, ms, cpu = _singles(tr, texts)
     tr.rechecked = 0
-    batch, per_s = _batched(tr, all_texts)
+    batch, per_s, per_cpu = _batched(tr, all_texts)
     rechecked = tr.rechecked
     greedy = Translator.load(model, TranslatorConfig(beam_size=1, top_k=1))
     greedy.translate_batch(all_texts[:64])
-    _, per_s1 = _batched(greedy, all_texts)
+    _, per_s1, _ = _batched(greedy, all_texts)
     ref = Translator.load(model, TranslatorConfig(precision="float32"))
     ref.translate_batch(all_texts[:64])
     _, ms32, cpu32 = _singles(ref, texts)
-    batch32, per_s32 = _batched(ref, all_texts)
+    batch32, per_s32, per_cpu32 = _batched(ref, all_texts)
     exact = sum(r.formula == e.formula for r, e in zip(batch, examples))
     exact32 = sum(r.formula == e.formula for r, e in zip(batch32, examples))
     return {"precision": tr.precision, "recheck_margin": tr.config.recheck_margin,
             "single_p50_ms": round(statistics.median(ms), 2), "single_p90_ms": round(pct(ms, 0.9), 2),
             "single_p50_cpu_ms": round(statistics.median(cpu), 2),
             "batch_n": len(all_texts), "batch_size": tr.config.batch_size, "batch_cmd_per_s": round(per_s, 1),
-            "batch_rechecked_in_float32": rechecked,
+            "batch_cmd_per_cpu_s": round(per_cpu, 1), "batch_rechecked_in_float32": rechecked,
             "batch_beam1_cmd_per_s": round(per_s1, 1),
             "batch_agrees": f"{sum(a.formula == b.formula for a, b in zip(alone, batch))} / {len(alone)}",
             "float32_single_p50_ms": round(statistics.median(ms32), 2),
             "float32_single_p50_cpu_ms": round(statistics.median(cpu32), 2),
-            "float32_batch_cmd_per_s": round(per_s32, 1),
+            "float32_batch_cmd_per_s": round(per_s32, 1), "float32_batch_cmd_per_cpu_s": round(per_cpu32, 1),
             "top1_equal_to_float32": f"{sum(a.formula == b.formula for a, b in zip(batch, batch32))} / {len(batch)}",
             "exact": round(100 * exact / len(examples), 2), "float32_exact": round(100 * exact32 / len(examples), 2)}
 
@@ -145,6 +146,8 @@ def main() -> int:
               f"| single command p50 CPU | {d['single_p50_cpu_ms']} ms | {d['float32_single_p50_cpu_ms']} ms |",
               f"| batched (translate_batch, {d['batch_n']} commands, batch {d['batch_size']}) | "
               f"{d['batch_cmd_per_s']} commands/s | {d['float32_batch_cmd_per_s']} commands/s |",
+              f"| batched, per CPU second (1 thread) | {d['batch_cmd_per_cpu_s']} commands/s | "
+              f"{d['float32_batch_cmd_per_cpu_s']} commands/s |",
               f"| batched, beam 1 | {d['batch_beam1_cmd_per_s']} commands/s | |",
               f"| near ties decoded again in float32 (margin {d['recheck_margin']} nats) | "
               f"{d['batch_rechecked_in_float32']} / {d['batch_n']} | |",

@@ -57,7 +57,7 @@ class Translator:
                 self._lean = LeanBert2Bert(model, dtype)
                 self.precision = str(dtype).removeprefix("torch.")
                 if self.config.precision == "auto" and self.precision == "bfloat16" and self.config.beam_size > 1:
-                    self._recheck = LeanBert2Bert(model)  # float32, for near ties (see _decode_checked)
+                    self._recheck = LeanBert2Bert(model)  # float32, for near ties (see translate_batch)
         self.rechecked = 0  # commands decoded again in float32 (auto precision), for the benchmarks
         self._lock = threading.Lock()
         self._reads: dict = {}  # beam token ids -> (text, formula, ltl), see _read
@@ -137,35 +137,41 @@ class Translator:
         todo = list(inputs)
         if len(todo) > 1:  # one command needs no order (and no second tokenization)
             todo.sort(key=lambda i: len(self.tokenizer.tokenize(inputs[i])))
+        beams: dict[int, list] = {}
+        spent = dict.fromkeys(todo, 0.0)  # ms of decoding per command
+        failed = self._decode_chunks(todo, inputs, size, self._lean, beams, spent)
+        if self._recheck is not None:
+            # auto precision: the search ran in bfloat16; a command whose two best formulas are within
+            # recheck_margin nats is decoded again in float32 and takes that answer (bfloat16 moved
+            # scores by up to 0.27 nats on golden-dev, so only near ties can turn)
+            close = [i for i in todo if i in beams and self._near_tie(beams[i])]
+            self._decode_chunks(close, inputs, size, self._recheck, beams, spent)  # a failure keeps bfloat16's
+            self.rechecked += len(close)
+        for i in todo:
+            if i in failed:
+                results[i] = TranslationResult(TranslationStatus.ERROR, cleaned[i][0], self.name,
+                                               error=f"decoding failed: {failed[i]}")
+            else:
+                results[i] = self._result(cleaned[i][0], beams[i], spent[i])
+        return results  # type: ignore[return-value]
+
+    def _decode_chunks(self, todo: list[int], inputs: dict, size: int, lean, beams: dict, spent: dict) -> dict:
+        """Decode ``todo`` ``size`` at a time into ``beams``; the error of each command that failed."""
+        failed = {}
         for lo in range(0, len(todo), size):
             chunk = todo[lo : lo + size]
             t0 = time.perf_counter()
             try:
                 with self._lock:
-                    beams = self._decode_checked([inputs[i] for i in chunk])
+                    out = self._decode([inputs[i] for i in chunk], lean)
             except Exception as e:  # noqa: BLE001 - translate never raises
-                for i in chunk:
-                    results[i] = TranslationResult(TranslationStatus.ERROR, cleaned[i][0], self.name,
-                                                   error=f"decoding failed: {type(e).__name__}: {e}")
+                failed.update(dict.fromkeys(chunk, f"{type(e).__name__}: {e}"))
                 continue
             ms = (time.perf_counter() - t0) * 1000.0 / len(chunk)
-            for i, b in zip(chunk, beams):
-                results[i] = self._result(cleaned[i][0], b, ms)
-        return results  # type: ignore[return-value]
-
-    def _decode_checked(self, inputs: list[str]) -> list:
-        """Beams of each input.  With auto precision the search runs in bfloat16, and a command whose
-        two best formulas are within ``recheck_margin`` nats is decoded again in float32 and takes that
-        answer: bfloat16 moved scores by up to 0.27 nats on golden-dev, so only near ties can turn."""
-        beams = self._decode(inputs)
-        if self._recheck is not None:
-            close = [j for j, b in enumerate(beams) if self._near_tie(b)]
-            if close:
-                again = self._decode([inputs[j] for j in close], self._recheck)
-                for j, b in zip(close, again):
-                    beams[j] = b
-                self.rechecked += len(close)
-        return beams
+            for i, b in zip(chunk, out):
+                beams[i] = b
+                spent[i] += ms
+        return failed
 
     def _near_tie(self, beams) -> bool:
         cands = self._candidates(beams)
