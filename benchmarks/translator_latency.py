@@ -131,7 +131,7 @@ def main() -> int:
     out["defaults"] = defaults(args.model, texts, examples)
     out["load_average_end"] = os.getloadavg()
     lines = ["| beam | decoding | path | p50 wall ms | p90 wall ms | p50 CPU ms (1 thread) | overhead vs none (p50 CPU) |",
-             "|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|"] if out["settings"] else []
     cpu50 = {(s["beam"], s["decoding"], s["path"]): s["p50_cpu_ms"] for s in out["settings"]}
     for s in out["settings"]:
         base = cpu50.get((s["beam"], "none", s["path"]))
@@ -140,7 +140,8 @@ def main() -> int:
         lines.append(f"| {s['beam']} | {s['decoding']} | {s['path']} | {s['p50_ms']} | {s['p90_ms']} "
                      f"| {s['p50_cpu_ms']} | {over} |")
     d = out["defaults"]
-    lines += ["", f"| default settings (trie, beam 5, 1 thread, precision auto = {d['precision']}) | default | float32 |",
+    lines += [""] if lines else ["# Translator latency with default settings", ""]
+    lines += [f"| default settings (trie, beam 5, 1 thread, precision auto = {d['precision']}) | default | float32 |",
               "|---|---|---|",
               f"| single command p50 wall | {d['single_p50_ms']} ms (p90 {d['single_p90_ms']}) | {d['float32_single_p50_ms']} ms |",
               f"| single command p50 CPU | {d['single_p50_cpu_ms']} ms | {d['float32_single_p50_cpu_ms']} ms |",

@@ -9,6 +9,7 @@ which is enough for one worker thread (and harmless with several).
 
 from __future__ import annotations
 
+import itertools
 import math
 import threading
 import time
@@ -60,7 +61,9 @@ class Translator:
                     self._recheck = LeanBert2Bert(model)  # float32, for near ties (see translate_batch)
         self.rechecked = 0  # commands decoded again in float32 (auto precision), for the benchmarks
         self._lock = threading.Lock()
-        self._reads: dict = {}  # beam token ids -> (text, formula, ltl), see _read
+        self._reads: dict = {}  # beam token ids -> (key, text, formula, ltl), see _read
+        self._formula_ids: dict = {}  # formula -> its merge key in _candidates
+        self._keys = itertools.count()
         cal = manifest.calibration or {}
         self.temperature = temperature_of(cal) if self.config.calibrated else 1.0
         self.threshold = self.config.confidence_threshold
@@ -136,23 +139,27 @@ class Translator:
                   for i, r in enumerate(results) if r is None}
         todo = list(inputs)
         if len(todo) > 1:  # one command needs no order (and no second tokenization)
-            todo.sort(key=lambda i: len(self.tokenizer.tokenize(inputs[i])))
+            ids = self.tokenizer([inputs[i] for i in todo], add_special_tokens=False)["input_ids"]
+            length = {i: len(t) for i, t in zip(todo, ids)}
+            todo.sort(key=length.__getitem__)
         beams: dict[int, list] = {}
         spent = dict.fromkeys(todo, 0.0)  # ms of decoding per command
         failed = self._decode_chunks(todo, inputs, size, self._lean, beams, spent)
+        cands = {i: self._candidates(b) for i, b in beams.items()}
         if self._recheck is not None:
             # auto precision: the search ran in bfloat16; a command whose two best formulas are within
             # recheck_margin nats is decoded again in float32 and takes that answer (bfloat16 moved
             # scores by up to 0.27 nats on golden-dev, so only near ties can turn)
-            close = [i for i in todo if i in beams and self._near_tie(beams[i])]
+            close = [i for i in todo if i in cands and self._near_tie(cands[i])]
             self._decode_chunks(close, inputs, size, self._recheck, beams, spent)  # a failure keeps bfloat16's
+            cands.update((i, self._candidates(beams[i])) for i in close)
             self.rechecked += len(close)
         for i in todo:
             if i in failed:
                 results[i] = TranslationResult(TranslationStatus.ERROR, cleaned[i][0], self.name,
                                                error=f"decoding failed: {failed[i]}")
             else:
-                results[i] = self._result(cleaned[i][0], beams[i], spent[i])
+                results[i] = self._result(cleaned[i][0], cands[i], spent[i])
         return results  # type: ignore[return-value]
 
     def _decode_chunks(self, todo: list[int], inputs: dict, size: int, lean, beams: dict, spent: dict) -> dict:
@@ -173,8 +180,7 @@ class Translator:
                 spent[i] += ms
         return failed
 
-    def _near_tie(self, beams) -> bool:
-        cands = self._candidates(beams)
+    def _near_tie(self, cands: list[Candidate]) -> bool:
         return len(cands) > 1 and cands[0].score - cands[1].score < self.config.recheck_margin
 
     def _decode(self, inputs: list[str], lean=None) -> list:
@@ -196,28 +202,31 @@ class Translator:
                               length_penalty=c.length_penalty, **common)
 
     def _read(self, ids) -> tuple:
-        """(text, formula or None, Spot string or None) of a beam's tokens.  Cached: the beams of a
-        trie-constrained model are a few hundred formulas, and parsing and printing them cost more
-        than the batched search itself."""
-        key = tuple(ids)
-        hit = self._reads.get(key)
+        """(key, text, formula or None, Spot string or None) of a beam's tokens; beams with equal
+        keys are one formula (an int per formula, hashed once; the text for non-formulas).  Cached:
+        the beams of a trie-constrained model are a few hundred formulas, and parsing, printing and
+        hashing them cost more than the batched search itself."""
+        seq = tuple(ids)
+        hit = self._reads.get(seq)
         if hit is None:
             text = self.codec.decode(ids)
             try:
                 f = self.domain.parse(text, self.syntax)
-                hit = (text, f, to_spot_string(f))
+                key = self._formula_ids.get(f)
+                if key is None:  # numbered on, never reused: a key cannot name two formulas
+                    key = self._formula_ids[f] = next(self._keys)
+                hit = (key, text, f, to_spot_string(f))
             except (LTLSyntaxError, KeyError, ValueError):
-                hit = (text, None, None)
-            if len(self._reads) >= 100_000:  # grammar/none decoding: unbounded outputs
-                self._reads.clear()
-            self._reads[key] = hit
+                hit = (text, text, None, None)
+            self._reads[seq] = hit
         return hit
 
     def _candidates(self, beams) -> list[Candidate]:
+        if len(self._reads) >= 100_000:  # grammar/none decoding: unbounded outputs (cleared between calls)
+            self._reads, self._formula_ids = {}, {}
         merged: dict = {}
         for ids, score in sorted(beams, key=lambda b: -b[1]):
-            text, f, ltl = self._read(ids)
-            key = text if f is None else f
+            key, text, f, ltl = self._read(ids)
             if key in merged:  # two token paths to one formula: pool their mass
                 c = merged[key]
                 p = c.probability + math.exp(score)
@@ -226,8 +235,7 @@ class Translator:
                 merged[key] = Candidate(text, ltl, score, math.exp(score), f)
         return sorted(merged.values(), key=lambda c: -c.score)
 
-    def _result(self, natural: str, beams, ms: float) -> TranslationResult:
-        cands = self._candidates(beams)
+    def _result(self, natural: str, cands: list[Candidate], ms: float) -> TranslationResult:
         top = cands[0]
         # the winner's share of the beam's (tempered) probability mass; one beam: its own probability
         confidence = calibrated_confidence([c.score for c in cands], self.temperature, self.config.beam_size == 1)
