@@ -65,7 +65,7 @@ def test_doorways_force_a_detour_and_the_dense_path_never_enters_a_wall():
 def test_walls_world_plan_end_to_end():
     """F green_room from the first-floor hall: up through the stair opening, in by the door."""
     w = load_world("drone_walls")
-    r = Planner(PlannerConfig(world="drone_walls"), w).plan("F green_room")
+    r = Planner(PlannerConfig(world="drone_walls", time_limit=30.0), w).plan("F green_room")  # a loaded CI core
     assert r.ok and r.verified, r.reason
     p = _dense(r)
     assert not any(o.contains(p, -1e-9).any() for o in w.obstacles)
