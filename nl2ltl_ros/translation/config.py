@@ -75,8 +75,7 @@ class TrainConfig:
     # spelled-out cardinals → digits in the input (see text_normalization.py)
     normalize_numbers: bool = True
     # batches of similar length in random order (train_batches.py): fewer padding tokens per step, but
-    # off by default: drone (our corpus) scored 76.0 with them against 82.7 (batches of one length are
-    # batches of one formula shape there)
+    # off by default: the one drone run with them scored 76.0 on golden-dev against 82.7 without
     length_buckets: bool = False
     # score, keep and save an exponential moving average of the weights (train_average.py)
     average_weights: bool = True

@@ -154,10 +154,15 @@ def make_callback(scorer, budget: Budget, patience: int, history: ValidationHist
             if step % budget.eval_every and step < state.max_steps:
                 return control
             exact, loss = scorer()
+            # selection starts at the floor: before it the learning rate is near its peak and a low
+            # noised loss means an unsure model, not a general one (pick's lowest was at step 18 of
+            # 194, and that checkpoint scored 73.6% on golden-dev)
+            first_after_floor = step >= budget.floor and all(s < budget.floor for s, _, _ in history.points)
             top = max([e for _, e, _ in history.points] + [exact])
-            lowest = min([l for _, e, l in history.points if e >= top - tolerance - 1e-9] + [loss])
+            lowest = min([l for s, e, l in history.points if e >= top - tolerance - 1e-9 and s >= budget.floor]
+                         + [loss])
             history.points.append((step, exact, loss))
-            if better(exact, loss, history.best_exact, lowest, tolerance, top):
+            if first_after_floor or better(exact, loss, history.best_exact, lowest, tolerance, top):
                 history.best_step, history.best_exact, history.best_loss = step, exact, loss
                 self.since_best = 0
                 on_best(step)

@@ -86,10 +86,13 @@ def test_early_stopping_triggers_after_patience_evaluations():
     assert bests == [10, 20, 30] and history.best_step == 30 and history.stopped_early and stopped_at == 60
 
 
-def test_a_risen_noised_loss_is_not_kept_and_the_floor_holds():
-    budget = Budget(floor=60, ceiling=100, eval_every=10)
-    history, bests, stopped_at = _run([(1.0, 1.0), (1.0, 0.5), (1.0, 0.6)] + [(1.0, 0.6)] * 10, budget, patience=1)
-    assert bests == [10, 20] and stopped_at == 60  # 30 on is 20% above the best: stop, but not before the floor
+def test_selection_starts_at_the_floor_and_a_risen_noised_loss_is_not_kept():
+    budget = Budget(floor=30, ceiling=100, eval_every=10)
+    scores = [(1.0, 0.1), (1.0, 0.5), (1.0, 0.4), (1.0, 0.41), (1.0, 0.5), (1.0, 0.5)] + [(1.0, 0.1)] * 4
+    history, bests, stopped_at = _run(scores, budget, patience=2)
+    # 10's low loss (an unsure early model) does not count; 30 is the first at the floor, 40 within 5%
+    # of it, 50 and 60 are 25% above: stop at 60 with 40 kept
+    assert bests == [10, 20, 30, 40] and history.best_step == 40 and stopped_at == 60
 
 
 def test_a_loss_plateau_keeps_the_latest_checkpoint_and_runs_the_whole_schedule():
