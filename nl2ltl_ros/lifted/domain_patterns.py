@@ -63,10 +63,12 @@ def _implies(g: Formula, f: Formula) -> bool:
     return bool(spot.contains(to_spot(f), to_spot(g)))  # every trace of g is one of f
 
 
-def refinements(f: Formula, allowed: Sequence[Formula]) -> list[Formula]:
+def refinements(f: Formula, allowed: Sequence[Formula], split: bool = False):
     """The allowed formulas that say what ``f`` says: the equivalent ones first, then the
     ones that imply it (satisfying them satisfies ``f``), each group in ``allowed``'s order.
     A domain that writes "go to a without b" as ``F a & G !b`` refines the library's
-    ``F(a & !b)``; ``F(a & F b)`` does not."""
+    ``F(a & !b)``; ``F(a & F b)`` does not.  ``split``: the two groups as a pair."""
     implied = [g for g in allowed if _implies(g, f)]
-    return [g for g in implied if _implies(f, g)] + [g for g in implied if not _implies(f, g)]
+    equal = [g for g in implied if _implies(f, g)]
+    stronger = [g for g in implied if g not in equal]
+    return (equal, stronger) if split else equal + stronger

@@ -160,11 +160,23 @@ class LiftedTranslator:
         best = next((c for c in free.candidates if c.formula is not None), None)
         if best is None or constrained.formula is None:
             return constrained
-        refs = refinements(best.formula, allowed)
-        if not refs:
-            return constrained
         ranked = {c.formula: c for c in constrained.candidates if c.formula is not None}
-        pick = next((g for g in ranked if g in refs), refs[0])
+        pick = None
+        for c in free.candidates:  # the model's likeliest reading the domain has, as written or equivalent
+            if c.formula is None:
+                continue
+            if c.formula in allowed:
+                pick = c.formula
+            else:
+                equal = refinements(c.formula, allowed, split=True)[0]
+                pick = next((g for g in ranked if g in equal), equal[0] if equal else None)
+            if pick is not None:
+                break
+        if pick is None:  # none: the domain's formula that implies the model's best reading
+            implying = refinements(best.formula, allowed, split=True)[1]
+            if not implying:
+                return constrained
+            pick = next((g for g in ranked if g in implying), implying[0])
         lead = ranked.get(pick) or Candidate(lifted_domain().print(pick, "raw"), None, best.score,
                                              best.probability, pick)
         rest = [c for c in constrained.candidates if c.formula != pick]
