@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -51,6 +52,7 @@ def _env(ws: Path) -> dict:
     env["PYTHONPATH"] = os.pathsep.join([str(site), env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
     env["AMENT_PREFIX_PATH"] = os.pathsep.join([str(prefix), env.get("AMENT_PREFIX_PATH", "")]).rstrip(os.pathsep)
     env.pop("NL2LTL_ROS_SHARE", None)
+    env["PYTHONFAULTHANDLER"] = "1"
     return env
 
 
@@ -91,7 +93,12 @@ def test_installed_translator_node_runs_with_a_params_file(workspace, tiny_model
             assert a.translation["model"] == str(tiny_model)
     finally:
         proc.terminate()
-        log = proc.communicate(timeout=STOP_S)[0]
+        try:
+            log = proc.communicate(timeout=STOP_S)[0]
+        except subprocess.TimeoutExpired:  # SIGABRT: PYTHONFAULTHANDLER prints where every thread is
+            proc.send_signal(signal.SIGABRT)
+            log = proc.communicate(timeout=STOP_S)[0]
+            pytest.fail(f"translator_node did not stop on SIGTERM within {STOP_S:g} s:\n{log[-6000:]}")
     assert "translating commands with" in log
 
 

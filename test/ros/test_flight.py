@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from conftest import WAIT_S, wait_until, write_params
 
+from nl2ltl_ros.planning.world import BOUNDARY_TOL
 from nl2ltl_ros.ros import messages as m
 from nl2ltl_ros.ros.monitor_node import add_flight_nodes
 
@@ -59,7 +60,7 @@ def test_a_command_is_flown_and_monitored_to_satisfied(flight):
     last = a.path.poses[-1].pose.position
     rest = _at_rest(watcher, a)
     assert np.allclose(rest[:3], [last.x, last.y, last.z], atol=1e-6)  # the sim holds the plan's last pose
-    assert s.planner_node.world.regions["red_room"].contains(rest[:3])
+    assert s.planner_node.world.regions["red_room"].contains(rest[:3], BOUNDARY_TOL)  # closed regions
 
 
 def test_the_next_command_is_planned_from_where_the_drone_is(flight):
