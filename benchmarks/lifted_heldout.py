@@ -33,9 +33,10 @@ REPO = Path(__file__).resolve().parents[1]
 DATASETS = Path(os.environ.get("NL2LTL_DATASETS", REPO.parent / "shared" / "datasets"))
 OFFICE = REPO / "benchmarks" / "data" / "office_test.jsonl"
 OUT = REPO / "benchmarks" / "results" / "lifted"
-# Table I of README.md (bold row: per-domain models on our corpus) and the paper's BART-large syn-aug figures
-PER_DOMAIN = {"drone": 86.6, "cleanup": 87.6, "pick": 84.0}
-PER_DOMAIN_SEMANTIC = {"drone": 86.6, "cleanup": 91.5, "pick": 84.0}
+# Table I of README.md (first bold row: per-domain models on our corpus, `train` defaults) and the
+# paper's BART-large syn-aug figures
+PER_DOMAIN = {"drone": 82.7, "cleanup": 89.3, "pick": 78.5}
+PER_DOMAIN_SEMANTIC = {"drone": 82.7, "cleanup": 93.1, "pick": 78.5}
 PAPER = {"drone": 69.39, "cleanup": 78.00, "pick": 81.45}
 
 
@@ -106,7 +107,7 @@ def markdown(results: dict) -> str:
     lines = ["Lifted translator, held-out domain: exact / semantic match % on golden-dev; the lifted model",
              "never saw the held-out domain's data or any golden data. Office: 50 hand-written commands.", "",
              "| held-out domain | trained on | lifted exact | lifted semantic | clarify / error | library-only exact |"
-             " office exact / semantic | per-domain model (Table I bold) exact / semantic | paper BART-large |",
+             " office exact / semantic | per-domain model (Table I, train defaults) exact / semantic | paper BART-large |",
              "|---|---|---|---|---|---|---|---|---|"]
     for key in sorted(results, key=lambda k: (DOMAINS.index(k.split("@")[0]), k)):
         held, r = key.split("@")[0], results[key]
