@@ -41,6 +41,7 @@ from .world import World, load_world
 # A coarse plan with no incumbent in its share (a loaded machine) gets this share of the time
 # limit once more: its MILP has a quarter of the full one's binaries, so it is the better bet.
 COARSE_RETRY_SHARE = 0.3
+MIN_PASS = 0.1  # s; a local-search pass started with less left only builds a model it cannot solve
 
 
 class PlanError(Exception):
@@ -210,7 +211,7 @@ class Planner:
         again around each better plan, until one is certified, none is better, or ``deadline``."""
         from .solve import Outcome
 
-        while not self._certified(formula, cfg, x0, hover, best) and time.perf_counter() < deadline:
+        while not self._certified(formula, cfg, x0, hover, best) and time.perf_counter() < deadline - MIN_PASS:
             out = self._solve(formula, cfg, x0, hover, deadline, timing, as_plan(best, cfg),
                               width=cfg.refine_window)
             if out.outcome not in (Outcome.OPTIMAL, Outcome.FEASIBLE) or out.objective >= best.objective * (1 - 1e-3):
