@@ -27,6 +27,9 @@ from typing import Union
 REPLACEMENT = "\ufffd"
 _CONTRACTION = re.compile(r"(?<=[A-Za-z])[\ufffd?](?=(?:t|s|re|ll|ve|d|m)\b)", re.IGNORECASE)
 _MOJIBAKE_MARKERS = ("â€", "Ã", "Â")
+# Printable ASCII but "^" (the one symbol the not-text test counts against), tabs and newlines:
+# nothing to decode, normalise or refuse as binary, so repair skips those stages (~0.35 ms).
+_PLAIN_ASCII = re.compile(r"[\x20-\x5d\x5f-\x7e\t\n\r]*\Z")
 _ASCII = str.maketrans({"\u2018": "'", "\u2019": "'", "\u201a": "'", "\u2032": "'", "\u00b4": "'", "`": "'",
                         "\u201c": '"', "\u201d": '"', "\u201e": '"', "\u2013": "-", "\u2014": "-",
                         "\u2212": "-", "\u00a0": " ", "\u2026": "..."})
@@ -71,6 +74,11 @@ def repair(text: Union[str, bytes]) -> str:
         text = decode_bytes(bytes(text))
     if not isinstance(text, str):
         raise NotText(f"input must be text, got {type(text).__name__}")
+    if _PLAIN_ASCII.match(text):
+        text = _CONTRACTION.sub("'", text.replace("`", "'"))
+        if text.strip() and not any(c.isalpha() for c in text):
+            raise NotText("input has no words (no letters)")
+        return " ".join(text.split())
     text = undo_mojibake(unicodedata.normalize("NFC", text)).translate(_ASCII)
     text = _CONTRACTION.sub("'", text)
     visible = [c for c in text if not c.isspace() and c != REPLACEMENT]

@@ -41,3 +41,25 @@ def test_the_translator_translates_repaired_text(tiny_embedded):
                                          "go to the blue room and don't enter the red room"])
     assert damaged.formula is not None and damaged.formula == clean.formula
     assert damaged.natural == clean.natural
+
+
+def test_the_plain_ascii_shortcut_answers_as_the_full_repair(monkeypatch):
+    import random
+    import re
+    import string
+
+    from nl2ltl_ros.translation import text_hygiene
+
+    rng = random.Random(0)
+    texts = ["they aren?t there", "go `there`", "\t\n", "123 ?!", "^^^^ a", "a ^ b"] + [
+        "".join(rng.choice(string.printable + "?`'") for _ in range(rng.randint(0, 30))) for _ in range(3000)]
+
+    def answer(t):
+        try:
+            return text_hygiene.repair(t)
+        except text_hygiene.NotText as e:
+            return ("refused", str(e))
+
+    fast = [answer(t) for t in texts]
+    monkeypatch.setattr(text_hygiene, "_PLAIN_ASCII", re.compile(r"(?!)"))  # never matches: full repair
+    assert fast == [answer(t) for t in texts]
