@@ -11,8 +11,10 @@ is only reached when something is broken, so a long one costs nothing when all i
 
 from __future__ import annotations
 
+import itertools
 import json
 import os
+import random
 import signal
 import subprocess
 import sys
@@ -31,6 +33,17 @@ except ImportError:  # no ROS 2 here: skip this folder instead of failing collec
 CLI = [sys.executable, "-m", "nl2ltl_ros.cli"]
 WAIT_S = 60.0  # how long a test waits for what must come (discovery, an answer, a process starting)
 STOP_S = 120.0  # how long a process gets to stop on Ctrl-C (a supervisor: 60 s per child)
+
+
+_domains = itertools.count(random.SystemRandom().randrange(100))
+
+
+@pytest.fixture(autouse=True)
+def fresh_domain(monkeypatch):
+    """A ROS domain of its own for every test (its sessions, the processes it starts): what an earlier
+    test left behind is not heard here.  Under load a Session's close can time out before its nodes
+    are destroyed, and a latched writer that lingers would answer the next test's late joiner."""
+    monkeypatch.setenv("ROS_DOMAIN_ID", str(next(_domains) % 100 + 1))
 
 
 def wait_until(pred, timeout: float = WAIT_S, every: float = 0.05) -> bool:
