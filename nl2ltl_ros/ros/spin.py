@@ -12,6 +12,7 @@ cannot start for another reason (``StartError`` or any exception: one line).
 
 from __future__ import annotations
 
+import os
 import sys
 from typing import Callable, Optional
 
@@ -48,8 +49,23 @@ def _fail(name: str, msg: str, code: int) -> int:
 
 
 def run_node(factory: Callable[[], Node], name: str, args: Optional[list] = None, *,
-             num_threads: int = 2) -> int:
-    """``rclpy.init(args)``, ``node = factory()``, spin; the exit code (see the module doc)."""
+             num_threads: int = 2, exit_at_once: bool = False) -> int:
+    """``rclpy.init(args)``, ``node = factory()``, spin; the exit code (see the module doc).
+
+    ``exit_at_once``: for a console script's process only. Once the node is destroyed and
+    rclpy shut down, flush stdout/stderr and leave with ``os._exit``: the interpreter's
+    teardown of a loaded torch model takes ~2 s on a quiet machine and 9-12 s at load 8,
+    long enough for a supervisor (or launch) to SIGKILL a node that had already stopped
+    cleanly. Nothing is skipped that matters: the node keeps no files open."""
+    code = _run_node(factory, name, args, num_threads)
+    if exit_at_once:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+    return code
+
+
+def _run_node(factory: Callable[[], Node], name: str, args: Optional[list], num_threads: int) -> int:
     try:
         rclpy.init(args=args)
     except Exception as e:  # noqa: BLE001 - a malformed --ros-args: rcl's message, one line

@@ -152,7 +152,7 @@ class TranslatorNode(QueuedWorkerNode):
 
 
 def main(args=None) -> int:
-    return run_node(TranslatorNode, "translator_node", args)
+    return run_node(TranslatorNode, "translator_node", args, exit_at_once=True)
 
 
 if __name__ == "__main__":
