@@ -7,7 +7,7 @@ from nl2ltl_ros.planning.cells import cells_holding, free_cells
 from nl2ltl_ros.planning.dynamics import sample, start_state
 from nl2ltl_ros.planning.encoding import build
 from nl2ltl_ros.ltl.infix import parse_infix
-from nl2ltl_ros.planning.world import Region
+from nl2ltl_ros.planning.world import BOUNDARY_TOL, Region
 
 from planning_helpers import corridor, small_config
 
@@ -69,7 +69,9 @@ def test_walls_world_plan_end_to_end():
     assert r.ok and r.verified, r.reason
     p = _dense(r)
     assert not any(o.contains(p, -1e-9).any() for o in w.obstacles)
-    assert w.regions["green_room"].contains(p).any()
+    # regions are closed (world.BOUNDARY_TOL, as the verifier judges): the cheapest plan may stop
+    # on the room's face, in its doorway, which a float 4.0000001 would miss without the tolerance
+    assert w.regions["green_room"].contains(p, BOUNDARY_TOL).any()
     up = p[(p[:, 2] > 2.9) & (p[:, 2] < 3.1)]  # crossing the first slab: only in the opening
     assert len(up) and (up[:, 1] >= 6.0 - 1e-6).all() and (up[:, 0] > 4.1 - 1e-6).all()
     door = p[(p[:, 0] > 3.9) & (p[:, 0] < 4.1)]  # crossing the hall wall: only in the doorway
