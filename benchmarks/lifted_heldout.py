@@ -35,8 +35,8 @@ OFFICE = REPO / "benchmarks" / "data" / "office_test.jsonl"
 OUT = REPO / "benchmarks" / "results" / "lifted"
 # Table I of README.md (first bold row: per-domain models on our corpus, `train` defaults) and the
 # paper's BART-large syn-aug figures
-PER_DOMAIN = {"drone": 82.7, "cleanup": 89.3, "pick": 78.5}
-PER_DOMAIN_SEMANTIC = {"drone": 82.7, "cleanup": 93.1, "pick": 78.5}
+PER_DOMAIN = {"drone": 83.3, "cleanup": 87.7, "pick": 78.5}
+PER_DOMAIN_SEMANTIC = {"drone": 83.3, "cleanup": 91.5, "pick": 78.5}
 PAPER = {"drone": 69.39, "cleanup": 78.00, "pick": 81.45}
 
 
