@@ -80,13 +80,15 @@ def main() -> None:
         model = args.work / f"lifted-without-{key}"
         extra = {} if args.per_pattern is None else {"per_pattern": args.per_pattern}
         t0 = time.time()
-        if not (args.reuse and (model / "nl2ltl_manifest.json").is_file()):
+        trained_now = not (args.reuse and (model / "nl2ltl_manifest.json").is_file())
+        if trained_now:
             train_lifted(sources, model, num_threads=1, max_steps=args.max_steps, max_minutes=args.max_minutes,
                          progress=True, **extra)
         if args.train_only:
             continue
         manifest = json.loads((model / "nl2ltl_manifest.json").read_text())
-        load = os.getloadavg()
+        # the load while it trained: measured now only if it trained now (--reuse keeps the recorded one)
+        load = os.getloadavg() if trained_now else results.get(key, {}).get("load_average", os.getloadavg())
         row = {"sources": sources, "train_seconds": manifest["training"]["seconds"],
                "steps": manifest["training"]["steps"], "best_step": manifest["training"]["best_step"],
                "corpus_rows": manifest["data"]["rows"], "load_average": [round(x, 2) for x in load],
