@@ -199,8 +199,7 @@ class Planner:
         seed = SolveOutcome(Outcome.FEASIBLE, "the coarse plan, resampled", 0.0, states.T.copy(), inputs.T.copy(),
                             lam, float(np.abs(inputs).sum() * cfg.dt), sizes=dict(num_binaries=coarse.num_binaries,
                             num_variables=coarse.num_variables, num_constraints=coarse.num_constraints))
-        fine = PlanResult(PlanStatus.FEASIBLE, "", states=states, inputs=inputs, loop_index=loop, horizon=cfg.horizon)
-        snap = self._solve(formula, cfg, x0, hover, deadline, timing, fine, width=0)
+        snap = self._solve(formula, cfg, x0, hover, deadline, timing, as_plan(seed, cfg), width=0)
         if snap.outcome in (Outcome.OPTIMAL, Outcome.FEASIBLE) and snap.objective < seed.objective:
             return snap
         return seed
