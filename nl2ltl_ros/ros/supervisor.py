@@ -82,8 +82,9 @@ class Supervisor:
     def stop(self, timeout: float = 60.0) -> list[int]:
         """SIGINT every child (the nodes shut down cleanly), then kill what is left; exit codes.
 
-        ``timeout`` is generous: translator_node's interpreter takes 11-12 s to exit after its
-        clean shutdown (garbage-collecting torch) at load average 7-9 on 2 cores."""
+        ``timeout`` is generous: a node on a loaded 2-core machine can take seconds to shut down
+        (translator_node took 11-12 s at load 7-9 until it left with ``os._exit`` after its clean
+        stop, see ``spin.run_node``)."""
         for c in self.children:
             if c.proc is not None and c.proc.poll() is None:
                 c.proc.send_signal(signal.SIGINT)
