@@ -153,7 +153,9 @@ def effort_lower_bound(formula: Formula, world: World, start: np.ndarray, horizo
                        hover: bool = True) -> float:
     """Lower bound on ``dt·Σ||u||_1`` for plans from rest at ``start (3,)``.
 
-    Every visit happens at a knot ``k ≤ T−1``, so within ``τ = (T−1)·dt``.  ``hover`` plans end at
+    Every visit happens at a knot ``k ≤ T−1``, so within ``(T−1)·dt``; the legs' durations sum to
+    ``τ = (T−1)·dt − dt`` (hover) or ``− dt/2`` (free loop) at most (:func:`_motion_time`: the
+    steps at rest at the start and the end move less).  ``hover`` plans end at
     rest: each monotone leg of ``D_j`` in ``t_j`` costs ``≥ 2·D_j/t_j``, giving ``2·C/τ``.  A free
     loop may end moving, so its last leg costs only ``≥ D/t``: ``C/τ``.  ``C`` (per axis, summed) is
     the largest of the ordered-chain costs (:func:`_legs_cost`) and the any-order sweep over all
@@ -165,7 +167,7 @@ def effort_lower_bound(formula: Formula, world: World, start: np.ndarray, horizo
     """
     if horizon < 2:
         return 0.0
-    tau = (horizon - 1) * dt
+    tau = _motion_time(horizon, dt, hover)
     factor = 2.0 if hover else 1.0
     chains, cycle = _targets(formula)
     best = 0.0
@@ -186,6 +188,21 @@ def effort_lower_bound(formula: Formula, world: World, start: np.ndarray, horizo
         best = max(best, sum(_lasso_cost(float(start[i]), [(b[0][i], b[1][i]) for b in loop_boxes])
                              for i in range(3)) / (horizon * dt))
     return best
+
+
+def _motion_time(horizon: int, dt: float, hover: bool) -> float:
+    """The time budget ``τ`` of the leg bounds: ``(T−1)·dt`` less what the discrete steps lose.
+
+    Visits happen at knots ``0..T−1``; the velocity is continuous and piecewise linear (zero-order
+    hold on the acceleration), so over a leg of knots ``a..b`` the displacement is
+    ``dt·(v_a/2 + v_{a+1} + … + v_{b−1} + v_b/2) ≤ dt·(b − a)·peak``, and ``≤ dt·(b − a − ½)·peak``
+    when ``v_a = 0`` or ``v_b = 0``.  The first leg that moves starts at rest at knot 0 (on every
+    axis), and a hover plan rests at knot ``T−1``: its last visit is either there (that leg
+    also loses half a step) or at a knot ``≤ T−2``.  So every leg bound holds with durations that
+    sum to ``(T−1)·dt − dt`` (hover) or ``(T−1)·dt − dt/2`` (free loop, the end may move)."""
+    tau = (horizon - 1) * dt
+    less = dt if hover else 0.5 * dt
+    return tau - less if tau - less > 0 else tau
 
 
 def _lasso_cost(p0: float, intervals: list[tuple[float, float]]) -> float:

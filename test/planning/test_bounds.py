@@ -123,3 +123,35 @@ def test_shared_leg_times_tighten_an_l_shaped_visit_and_stay_below_the_optimum()
     out = solve(build(f, w, cfg, start_state(w.start), hover=True, effort_cut=False), cfg, 60.0)
     assert out.outcome is Outcome.OPTIMAL, out.message
     assert lb <= out.objective + 1e-6
+
+
+@pytest.mark.parametrize("text, hover", [
+    ("F b", True), ("F b", False), ("F ( a & F b )", True), ("F a & F b", True), ("G ( a -> F b ) & F a", True),
+    ("F ( b & F a )", False), ("G F a & G F b", False),
+])
+def test_the_steps_at_rest_tighten_the_bound_and_it_stays_below_the_optimum(text, hover):
+    """The first step from rest (and a hover plan's last step into rest) moves only half as far
+    as a step at the peak speed, so the legs get (T-1)·dt - dt (hover) or - dt/2 (free) in all;
+    the bound must still be at most the true optimum of the MILP."""
+    w = corridor()
+    cfg = small_config(horizon=8 if "->" in text else 10, dt=1.5 if "->" in text else 1.0, mip_gap=0.0,
+                       max_improving_solutions=0)
+    f = parse_infix(text)
+    out = solve(build(f, w, cfg, start_state(w.start), hover=hover, effort_cut=False), cfg, 60.0)
+    assert out.outcome is Outcome.OPTIMAL, out.message
+    lb = effort_lower_bound(f, w, w.start, cfg.horizon, cfg.dt, hover=hover)
+    assert 0 < lb <= out.objective + 1e-6
+
+
+def test_a_rest_to_rest_move_is_bounded_exactly():
+    """From rest at x = 0.5 to b (x >= 7) and hover: the cheapest plan holds one speed V on
+    knots 1..T-2, moving (T-2)·dt·V = 6.5 m for an effort of 2V; the bound is that optimum."""
+    w = corridor()
+    cfg = small_config(horizon=10, dt=1.0, mip_gap=0.0, max_improving_solutions=0)
+    f = parse_infix("F b")
+    out = solve(build(f, w, cfg, start_state(w.start), hover=True, effort_cut=False), cfg, 60.0)
+    assert out.outcome is Outcome.OPTIMAL, out.message
+    lb = effort_lower_bound(f, w, w.start, cfg.horizon, cfg.dt, hover=True)
+    assert lb == pytest.approx(2 * 6.5 / ((cfg.horizon - 2) * cfg.dt))
+    assert lb <= out.objective + 1e-6
+    assert out.objective == pytest.approx(lb, rel=1e-4)
