@@ -1,7 +1,9 @@
 """Our lasso MILP vs stlpy's standard MICP encoding, on one solver (HiGHS).
 
 Same dynamics (the 12D ZOH double integrator, y = position), same regions
-(config/worlds/drone.yaml boxes, ε margin = stlpy's minimum robustness), same
+(config/worlds/drone.yaml boxes; closed, as in our MILP and verifier: inside is
+``lo ≤ p ≤ hi``, outside only ``ε`` = margin away, so stlpy's inside predicates are
+shifted by ``ε`` against its robustness constraint ``ρ ≥ ε``), same
 limits, same L1 effort objective, same horizon; the formula as bounded STL
 over the T knots of our trace (``F`` → ``F[0,T-1]``, ``G`` → ``G[0,T-1]``,
 ``U`` → ``U[0,T-1]``, ``F(a ∧ F b)`` → ``F[0,h](a ∧ F[0,h] b)`` with
@@ -15,13 +17,17 @@ knots (Bézier mid points) and uses the effort lower-bound cut
 (nl2ltl_ros/planning/bounds.py); stlpy unrolls the STL tree (one binary per
 predicate and step, U quadratic in T) with M = 1000.
 
-    nice python benchmarks/stlpy_compare.py --horizons 20 --time-limit 30
+Ours keeps its continuous semantics (``G``/``U`` hold between knots too); stlpy's STL
+holds at the knots only.  Needs the ``bench`` extra (stlpy, gurobipy, highspy).
+
+    nice python benchmarks/stlpy_compare.py --horizons 20 40 --time-limit 20
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import tempfile
 import time
 from pathlib import Path
@@ -47,13 +53,16 @@ PROBLEMS = [
 def stl_formula(f, world, T, eps):
     from stlpy.STL import LinearPredicate
 
+    # stlpy's robustness constraint (rho >= eps on every predicate) would make inside eps-robust
+    # too; our regions are closed (inside: lo <= p <= hi), outside only eps away.  So the inside
+    # predicates are shifted by eps: (p - lo + eps) >= eps  <=>  p >= lo.
     def inside(name):
         lo, hi = world.regions[name].box
         preds = []
         for i in range(3):
             e = np.zeros(3)
             e[i] = 1.0
-            preds += [LinearPredicate(e, lo[i]), LinearPredicate(-e, -hi[i])]
+            preds += [LinearPredicate(e, lo[i] - eps), LinearPredicate(-e, -hi[i] - eps)]
         out = preds[0]
         for p in preds[1:]:
             out = out & p
@@ -161,7 +170,10 @@ def main(argv=None) -> int:
     ap.add_argument("--coarse-factor", type=int, default=0,
                     help="ours with coarse-to-fine (PlannerConfig.coarse_factor); 0, the default, compares "
                          "encoding against encoding on one solver")
+    ap.add_argument("--replot", action="store_true", help="rewrite the table from the recorded json")
     args = ap.parse_args(argv)
+    if args.replot:
+        return write_report(Path(args.out))
     world = load_world("drone")
     rows = []
     tmp = Path(tempfile.mkdtemp())
@@ -185,23 +197,47 @@ def main(argv=None) -> int:
                          "stlpy_binaries": nbin, "stlpy_objective": obj, "stlpy_error": err})
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "stlpy_compare.json").write_text(json.dumps({"args": vars(args), "rows": rows}, indent=1))
+    load = [round(x, 2) for x in os.getloadavg()]
+    (out / "stlpy_compare.json").write_text(json.dumps({"args": vars(args), "load_avg_1_5_15_at_end": load,
+                                                        "rows": rows}, indent=1))
+    return write_report(out)
+
+
+def write_report(out: Path) -> int:
+    """The markdown table and summary from ``stlpy_compare.json`` in ``out``."""
+    d = json.loads((out / "stlpy_compare.json").read_text())
+    rows, limit, load = d["rows"], d["args"]["time_limit"], d.get("load_avg_1_5_15_at_end")
     lines = ["| formula | T | ours: status, HiGHS s, binaries, effort | stlpy: status, HiGHS s, binaries, effort "
              "| time ratio stlpy/ours | binaries ratio |", "|---|---|---|---|---|---|"]
+    fo = lambda v: "-" if v is None else f"{v:.3f}"  # noqa: E731
     for x in rows:
         ratio_t = x["stlpy_solve_s"] / max(x["ours_solve_s"], 1e-3)
         ratio_b = x["stlpy_binaries"] / max(x["ours_binaries"], 1)
-        fo = lambda v: "-" if v is None else f"{v:.3f}"  # noqa: E731
         lines.append(f"| `{x['formula']}` | {x['horizon']} | {x['ours_status']}, {x['ours_solve_s']:.2f}, "
                      f"{x['ours_binaries']}, {fo(x['ours_objective'])} | {x['stlpy_status']}, "
                      f"{x['stlpy_solve_s']:.2f}, {x['stlpy_binaries']}, {fo(x['stlpy_objective'])} | "
                      f"{ratio_t:.1f} | {ratio_b:.1f} |")
-    ts = [x["stlpy_solve_s"] / max(x["ours_solve_s"], 1e-3) for x in rows if x["stlpy_status"] != "error"]
-    bs = [x["stlpy_binaries"] / max(x["ours_binaries"], 1) for x in rows if x["stlpy_status"] != "error"]
+    ok = [x for x in rows if x["stlpy_status"] != "error"]
+    ts = [x["stlpy_solve_s"] / max(x["ours_solve_s"], 1e-3) for x in ok]
+    bs = [x["stlpy_binaries"] / max(x["ours_binaries"], 1) for x in ok]
     if ts:
         lines.append(f"\nGeometric mean ratios (stlpy / ours): solve time {np.exp(np.mean(np.log(ts))):.1f}x, "
                      f"binaries {np.exp(np.mean(np.log(bs))):.1f}x over {len(ts)} problems "
-                     f"(stlpy times capped by the {args.time_limit:g} s limit).")
+                     f"(times capped by the {limit:g} s limit).")
+        capped_s = sum(x["stlpy_status"] != "Optimal" for x in ok)
+        capped_o = sum(x["ours_status"] != "optimal" for x in ok)
+        slower = sorted(t for t in ts if t < 1.0)
+        lines.append(f"At the limit: stlpy {capped_s}, ours {capped_o} of {len(ok)}. Ours slower on "
+                     f"{len(slower)} (ratio {', '.join(f'{t:.2f}' for t in slower) or '-'}). Lower effort: ours "
+                     f"{sum(x['ours_objective'] < x['stlpy_objective'] - 1e-3 for x in ok)}, stlpy "
+                     f"{sum(x['stlpy_objective'] < x['ours_objective'] - 1e-3 for x in ok)}.")
+    if load:
+        lines.append(f"\nLoad average (1/5/15 min) at the end: {load[0]} / {load[1]} / {load[2]} (2 cores).")
+    lines.append("\nBoundary: regions closed (inside: lo <= p <= hi), outside only eps = margin away, in both "
+                 "encodings (stlpy's inside predicates shifted by eps against its rho >= eps constraint). Ours "
+                 "also holds G/U on the continuous path between knots (continuous_semantics) and keeps the "
+                 "Bezier mid points in bounds; stlpy's hold at the knots only, so its plans may cut corners "
+                 "(lower effort on some rows).")
     text = "\n".join(lines) + "\n"
     (out / "stlpy_compare.md").write_text(text)
     print(text)
