@@ -221,6 +221,7 @@ def main(argv=None) -> int:
     ap.add_argument("--horizon", type=int, default=40)
     ap.add_argument("--time-limit", type=float, default=10.0)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--families", default="", help="comma-separated family names to run (default: all; a subset for iterating)")
     ap.add_argument("--out", default="benchmarks/results/planner_tasks")
     ap.add_argument("--replot", action="store_true", help="only rebuild table and plot from results.json")
     args = ap.parse_args(argv)
@@ -235,6 +236,9 @@ def main(argv=None) -> int:
     world = load_world(args.world)
     cfg = PlannerConfig(world=args.world, horizon=args.horizon, time_limit=args.time_limit)
     tasks = make_tasks(world, args.ap_choices, args.starts, args.dataset, args.seed)
+    if args.families:  # the same tasks as a full run (same seed), only fewer
+        keep = {f.strip() for f in args.families.split(",")}
+        tasks = [t for t in tasks if t["family"] in keep or (t["family"].startswith("dataset") and "dataset" in keep)]
     records = run(tasks, cfg, world, out / "records.jsonl")
     size = f"{args.ap_choices} AP choices x {args.starts} starts per family, {args.dataset} dataset formulas"
     meta = {"world": args.world, "horizon": args.horizon, "time_limit": args.time_limit, "size": size,

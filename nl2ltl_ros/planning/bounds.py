@@ -72,25 +72,32 @@ def _legs_cost(p0: float, intervals: list[tuple[float, float]]) -> float:
 
     On each set of paths with a fixed reversal pattern ``(Σ√D_j)`` is concave
     in the chosen points, so the minimum sits at a vertex: every point equal
-    to the start or an interval endpoint.  Those candidates are enumerated.
+    to the start or an interval endpoint.  A dynamic programme over those candidates keeps, per
+    (start of the current leg, current point, direction), the least ``Σ√D`` of the finished legs.
     """
+    return _legs_cost_cached(float(p0), tuple((float(lo), float(hi)) for lo, hi in intervals))
+
+
+@lru_cache(maxsize=65536)
+def _legs_cost_cached(p0: float, intervals: tuple) -> float:
     values = [p0] + [v for iv in intervals for v in iv]
     cands = [sorted({v for v in values if lo <= v <= hi}) for lo, hi in intervals]
-    best = np.inf
-    for pts in product(*cands):
-        legs, cur, direction, x = [], 0.0, 0, p0
-        for y in pts:
-            step = y - x
-            d = int(np.sign(step))
-            if d and direction and d != direction:
-                legs.append(cur)
-                cur = 0.0
-            if d:
-                direction, cur = d, cur + abs(step)
-            x = y
-        legs.append(cur)
-        best = min(best, sum(np.sqrt(legs)) ** 2)
-    return float(best)
+    states = {(p0, p0, 0): 0.0}  # (leg start, point, direction) -> least sum of sqrt of finished legs
+    for pts in cands:
+        nxt: dict = {}
+        for (s, x, direction), g in states.items():
+            for y in pts:
+                d = int(np.sign(y - x))
+                if not d:
+                    key, cost = (s, y, direction), g
+                elif not direction or d == direction:
+                    key, cost = (s if direction else x, y, d), g
+                else:  # a reversal at x ends the leg s -> x
+                    key, cost = (x, y, d), g + np.sqrt(abs(x - s))
+                if cost < nxt.get(key, np.inf):
+                    nxt[key] = cost
+        states = nxt
+    return float(min((g + np.sqrt(abs(x - s))) ** 2 for (s, x, _), g in states.items()))
 
 
 def _sweep_cost(p0: float, intervals: list[tuple[float, float]]) -> float:
@@ -178,7 +185,7 @@ def effort_lower_bound(formula: Formula, world: World, start: np.ndarray, horizo
         if boxes:
             ivs = tuple(tuple((float(b[0][i]), float(b[1][i])) for b in boxes) for i in range(3))
             cost = sum(_legs_cost(float(start[i]), list(ivs[i])) for i in range(3))
-            best = max(best, factor * cost / tau, _coupled_bound(tuple(float(v) for v in start[:3]), ivs, tau, hover))
+            best = max(best, _order_bound(tuple(float(v) for v in start[:3]), ivs, tau, hover, factor * cost / tau))
     if len(boxes_all) > 1:
         cost = sum(_sweep_cost(float(start[i]), [(b[0][i], b[1][i]) for b in boxes_all]) for i in range(3))
         best = max(best, factor * cost / tau)
@@ -263,9 +270,12 @@ def _interleaved_bound(chains: list, world: World, start: np.ndarray, tau: float
 
 @lru_cache(maxsize=4096)
 def _best_order(start: tuple, ivs: tuple, chain_of: tuple, before: tuple, tau: float, hover: bool) -> float:
-    best = np.inf
+    """The least over the allowed orders of the order's bound (:func:`_order_bound`).  Orders are
+    taken by their per-axis bound, which is at most the order's bound: once that reaches the least
+    found, no later order can go below it."""
     n = len(chain_of)
     factor = 2.0 if hover else 1.0
+    cheap = []
     for order in permutations(range(n)):
         at = {k: pos for pos, k in enumerate(order)}
         if any(at[a] > at[b] for a, b in before):
@@ -273,15 +283,28 @@ def _best_order(start: tuple, ivs: tuple, chain_of: tuple, before: tuple, tau: f
         if any([k for k in order if chain_of[k] == j] != sorted(k for k in order if chain_of[k] == j)
                for j in set(chain_of)):  # keep each chain's own order
             continue
-        cost = 0.0
-        for i in range(3):
-            cost += _legs_cost(start[i], [ivs[i][k] for k in order])
-        bound = factor * cost / tau
-        if bound < best:
-            bound = max(bound, _coupled_bound(start, tuple(tuple(ivs[i][k] for k in order) for i in range(3)),
-                                              tau, hover))
-        best = min(best, bound)
+        cost = sum(_legs_cost(start[i], [ivs[i][k] for k in order]) for i in range(3))
+        cheap.append((factor * cost / tau, order))
+    best = np.inf
+    for bound, order in sorted(cheap):
+        if bound >= best:
+            break
+        best = min(best, _order_bound(start, tuple(tuple(ivs[i][k] for k in order) for i in range(3)), tau, hover,
+                                      bound, best))
     return float(best) if np.isfinite(best) else 0.0
+
+
+def _order_bound(start: tuple, ivs: tuple, tau: float, hover: bool, cheap: float = 0.0,
+                 enough: float = np.inf) -> float:
+    """Bound for one visiting order: the largest of the per-axis legs bound ``cheap``, the coupled
+    bound and the window bound (:func:`~.windows.window_bound`).  ``enough``: the caller takes the
+    least over orders, so once a bound reaches this the others are not computed."""
+    from .windows import window_bound
+
+    bound = max(cheap, _coupled_bound(start, ivs, tau, hover))
+    if bound >= enough:
+        return bound
+    return max(bound, window_bound(start, ivs, tau, hover, enough=float(enough)))
 
 
 @lru_cache(maxsize=16384)

@@ -155,3 +155,52 @@ def test_a_rest_to_rest_move_is_bounded_exactly():
     assert lb == pytest.approx(2 * 6.5 / ((cfg.horizon - 2) * cfg.dt))
     assert lb <= out.objective + 1e-6
     assert out.objective == pytest.approx(lb, rel=1e-4)
+
+
+def _square(**boxes):
+    from nl2ltl_ros.planning import World
+    from nl2ltl_ros.planning.world import Region
+
+    regions = {n: Region.from_box(n, lo, hi) for n, (lo, hi) in boxes.items()}
+    return World("square", np.zeros(3), np.array([4.0, 4.0, 1.0]), regions, (), np.array([0.5, 0.5, 0.5]))
+
+
+def test_windows_of_legs_count_a_climb_that_no_single_leg_shows_and_stay_below_the_optimum():
+    """a (east, y <= 1), b (west, y 0-2), c (east, y >= 2): each consecutive pair of boxes
+    overlaps in y, so the coupled bound charges y nothing, but from a to c the path climbs 1 m;
+    the window bound counts it, and stays at most the MILP optimum."""
+    from nl2ltl_ros.planning.bounds import _coupled_bound
+    from nl2ltl_ros.planning.windows import window_bound
+
+    w = _square(a=([3, 0, 0], [4, 1, 1]), b=([0, 0, 0], [1, 2, 1]), c=([3, 2, 0], [4, 4, 1]))
+    cfg = small_config(horizon=10, dt=1.0, mip_gap=0.0, max_improving_solutions=0)
+    tau = (cfg.horizon - 2) * cfg.dt
+    ivs = tuple(tuple(tuple(float(v) for v in (w.regions[n].box[0][i], w.regions[n].box[1][i])) for n in "abc")
+                for i in range(3))
+    start = tuple(float(v) for v in w.start)
+    assert window_bound(start, ivs, tau, True) > 1.02 * _coupled_bound(start, ivs, tau, True)
+    f = parse_infix("F ( a & F ( b & F c ) )")
+    out = solve(build(f, w, cfg, start_state(w.start), hover=True, effort_cut=False), cfg, 60.0)
+    assert out.outcome is Outcome.OPTIMAL, out.message
+    lb = effort_lower_bound(f, w, w.start, cfg.horizon, cfg.dt, hover=True)
+    assert window_bound(start, ivs, tau, True) <= lb <= out.objective + 1e-6
+
+
+@pytest.mark.parametrize("text, hover", [
+    ("F a & F b & F c & F d", True),            # any order 4: the least over 24 orders
+    ("F ( a & F ( b & F ( c & F d ) ) )", True),  # ordered 4
+    ("F ( d & F ( b & F a ) )", False),         # free loop: the last window counts once
+    ("! d U a & ! c U d & F c", True),          # until chain
+    ("G ( a -> F c ) & F a & F d", True),       # a response chain beside a reach
+])
+def test_window_bounds_stay_below_optimal_plans(text, hover):
+    """The window bound on tasks of the planner suite's families, in a small world whose boxes
+    touch (the case the windows are for): never above the MILP's optimum."""
+    w = _square(a=([3, 0, 0], [4, 1, 1]), b=([0, 0, 0], [1, 2, 1]), c=([3, 2, 0], [4, 4, 1]),
+                d=([0, 3, 0], [2, 4, 1]))
+    cfg = small_config(horizon=10, dt=1.0, mip_gap=0.0, max_improving_solutions=0, max_acceleration=3.0)
+    f = parse_infix(text)
+    out = solve(build(f, w, cfg, start_state(w.start), hover=hover, effort_cut=False), cfg, 120.0)
+    assert out.outcome is Outcome.OPTIMAL, out.message
+    lb = effort_lower_bound(f, w, w.start, cfg.horizon, cfg.dt, hover=hover)
+    assert 0 < lb <= out.objective + 1e-6
