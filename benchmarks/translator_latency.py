@@ -87,6 +87,18 @@ def defaults(model, texts, examples) -> dict:
             "exact": round(100 * exact / len(examples), 2), "float32_exact": round(100 * exact32 / len(examples), 2)}
 
 
+def cpu_name() -> str:
+    """The CPU model and whether it has fast bfloat16 (what ``precision: auto`` picks from)."""
+    from nl2ltl_ros.translation.lean_bert import cpu_has_fast_bf16
+
+    try:
+        name = next(line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
+                    if line.startswith("model name"))
+    except (OSError, StopIteration):
+        name = "unknown CPU"
+    return f"{name}, {os.cpu_count()} cores, {'fast' if cpu_has_fast_bf16() else 'no fast'} bfloat16"
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--model", type=Path, default=Path.home() / ".cache" / "nl2ltl_ros" / "table1" / "drone-syn-aug-raw")
@@ -106,7 +118,8 @@ def main() -> int:
     probe = Translator.load(args.model, TranslatorConfig(beam_size=1, top_k=1))
     examples = load_examples(args.datasets / probe.domain.name / "golden-dev.jsonl", probe.domain)
     texts = [e.natural for e in examples][: args.n]
-    out = {"model": str(args.model), "n": len(texts), "load_average_start": os.getloadavg(), "settings": []}
+    out = {"model": str(args.model), "cpu": cpu_name(), "n": len(texts), "load_average_start": os.getloadavg(),
+           "settings": []}
     # every setting runs twice: the lean forward pass and search (the default) and plain ``generate``
     settings = [] if args.defaults_only else [(b, d, lean) for b in args.beams for d in args.decodings
                                               for lean in (True, False)]
@@ -156,8 +169,8 @@ def main() -> int:
               f"| exact match on golden-dev | {d['exact']} % | {d['float32_exact']} % |",
               f"| batched answers equal to one-at-a-time answers | {d['batch_agrees']} | |"]
     lines.append(f"\nModel {args.model.name}, {len(texts)} golden-dev commands one at a time, {args.threads} torch "
-                 f"thread(s); load average {out['load_average_start'][0]:.1f} → {out['load_average_end'][0]:.1f} "
-                 "(other jobs share the 2 cores).")
+                 f"thread(s); {out['cpu']}; load average {out['load_average_start'][0]:.1f} → "
+                 f"{out['load_average_end'][0]:.1f} (other jobs share the cores).")
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.with_suffix(".json").write_text(json.dumps(out, indent=2) + "\n")
     args.out.with_suffix(".md").write_text("\n".join(lines) + "\n")

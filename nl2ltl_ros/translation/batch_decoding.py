@@ -94,12 +94,13 @@ def beam_batch(lean, tokenizer, codec: LabelCodec, texts: list[str], *, constrai
     cur_len = 1
     while True:
         m = len(live)
-        logp = lean.step(state, running[:, :, cur_len - 1].reshape(-1))  # (m·k, V)
+        first = cur_len == 1  # the k rows of a command are still copies: step one row per command
+        logp = lean.step(state, running[:, 0 if first else slice(None), cur_len - 1].reshape(-1))  # (m or m·k, V)
         if constraint is not None:
-            prefixes = [tuple(r) for r in running[:, :, 1:cur_len].reshape(m * k, -1).tolist()]
+            prefixes = [tuple(r) for r in running[:, :1 if first else k, 1:cur_len].reshape(len(logp), -1).tolist()]
             logp = logp + constraint.allowed_mask(prefixes, logp.shape[1])
         vocab = logp.shape[1]
-        total = (logp.view(m, k, vocab) + run_scores[:, :, None]).reshape(m, -1)
+        total = (logp.view(m, -1, vocab) + run_scores[:, :, None]).reshape(m, -1)
         top_scores, top_idx = torch.topk(total, 2 * k, dim=1)            # (m, 2k)
         parent, token = top_idx // vocab, top_idx % vocab
         cand = torch.gather(running, 1, parent[:, :, None].expand(-1, -1, max_length)).clone()
@@ -127,9 +128,10 @@ def beam_batch(lean, tokenizer, codec: LabelCodec, texts: list[str], *, constrai
             break
         if bool(torch.any(done)):
             stay = torch.nonzero(~done).flatten()
-            state.reorder(rows.view(m, k)[stay].reshape(-1))  # surviving hypotheses of the commands that go on
+            keep_rows = rows.view(m, k)[stay].reshape(-1)  # surviving hypotheses of the commands that go on
+            state.reorder(keep_rows, keep_rows // k if first else None)
             live, running, run_scores = live[stay], running[stay], run_scores[stay]
             finished, fin_scores, fin_flag, improvable = finished[stay], fin_scores[stay], fin_flag[stay], improvable[stay]
         else:
-            state.reorder(rows)
+            state.reorder(rows, rows // k if first else None)
     return results  # type: ignore[return-value]

@@ -125,9 +125,11 @@ def beam_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Opti
     top_k_mask = torch.arange(2 * k) < k
     improvable, cur_len = True, 1
     while True:
-        logp = lean.step(state, running[:, cur_len - 1])  # (k, V)
+        first = cur_len == 1  # the k rows are still copies: step one
+        logp = lean.step(state, running[:1 if first else k, cur_len - 1])  # (k or 1, V)
         if constraint is not None:
-            logp = logp + constraint.allowed_mask([tuple(r) for r in running[:, 1:cur_len].tolist()], logp.shape[1])
+            prefixes = [tuple(r) for r in running[:1 if first else k, 1:cur_len].tolist()]
+            logp = logp + constraint.allowed_mask(prefixes, logp.shape[1])
         vocab = logp.shape[1]
         top_scores, top_idx = torch.topk((logp + run_scores[:, None]).reshape(-1), 2 * k)
         parent, token = top_idx // vocab, top_idx % vocab
@@ -145,7 +147,7 @@ def beam_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Opti
         finished = torch.cat([finished, cand])[best]
         fin_scores = torch.cat([fin_scores, offer])[best]
         fin_flag = torch.cat([fin_flag, just_done])[best]
-        state.reorder(rows)
+        state.reorder(rows if not first else torch.zeros_like(rows))
         cur_len += 1
         worst = torch.where(fin_flag, fin_scores.min(), torch.tensor(neg))
         improvable = improvable and bool(torch.any(run_scores[0] > worst))

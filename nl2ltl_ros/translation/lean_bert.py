@@ -240,14 +240,17 @@ class LeanDecodingState:
         self.keys[i], self.values[i] = k, v
         return k, v
 
-    def reorder(self, rows: torch.Tensor) -> None:
-        """Keep the cache rows ``rows (B,)``: the hypotheses that survive a beam step, in their new order
-        (a batch also drops the rows of finished commands this way)."""
+    def reorder(self, rows: torch.Tensor, cache_rows: Optional[torch.Tensor] = None) -> None:
+        """Keep the hypotheses ``rows (B,)`` (indices among the command-major rows) that survive a beam
+        step, in their new order (a batch also drops the rows of finished commands this way).
+        ``cache_rows``: the cache row of each when the cache holds fewer rows than that (after a first
+        step that ran one row per command, as its k rows were still copies); default ``rows``."""
         if self.rows_per_command is not None:  # a batch: keep the encoder states of the commands that stay
             k = self.rows_per_command
             commands = rows.view(-1, k)[:, 0] // k
             if len(commands) != self.cross[0][0].shape[0]:
                 self.cross = [(ck.index_select(0, commands), cv.index_select(0, commands)) for ck, cv in self.cross]
                 self.cross_mask = self.cross_mask.index_select(0, commands)
-        self.keys = [None if k is None else k.index_select(0, rows) for k in self.keys]
-        self.values = [None if v is None else v.index_select(0, rows) for v in self.values]
+        idx = rows if cache_rows is None else cache_rows
+        self.keys = [None if k is None else k.index_select(0, idx) for k in self.keys]
+        self.values = [None if v is None else v.index_select(0, idx) for v in self.values]

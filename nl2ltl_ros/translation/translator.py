@@ -142,6 +142,8 @@ class Translator:
             ids = self.tokenizer([inputs[i] for i in todo], add_special_tokens=False)["input_ids"]
             length = {i: len(t) for i, t in zip(todo, ids)}
             todo.sort(key=length.__getitem__)
+        first = {}  # a command that occurs again (after normalisation) is decoded once
+        todo, repeats = [i for i in todo if first.setdefault(inputs[i], i) == i], todo
         beams: dict[int, list] = {}
         spent = dict.fromkeys(todo, 0.0)  # ms of decoding per command
         failed = self._decode_chunks(todo, inputs, size, self._lean, beams, spent)
@@ -154,7 +156,15 @@ class Translator:
             self._decode_chunks(close, inputs, size, self._recheck, beams, spent)  # a failure keeps bfloat16's
             cands.update((i, self._candidates(beams[i])) for i in close)
             self.rechecked += len(close)
-        for i in todo:
+        for i in repeats:
+            j = first[inputs[i]]
+            if j != i:
+                spent[i] = spent[j]
+                if j in failed:
+                    failed[i] = failed[j]
+                else:
+                    cands[i] = cands[j]
+        for i in repeats:
             if i in failed:
                 results[i] = TranslationResult(TranslationStatus.ERROR, cleaned[i][0], self.name,
                                                error=f"decoding failed: {failed[i]}")

@@ -74,3 +74,35 @@ def test_bfloat16_padded_batch_rows_follow_one_at_a_time(random_bert2bert):
         one = torch.cat([lean.step(s, tokens[i : i + 1]) for i, s in enumerate(alone)])
         assert float((together.exp() - one.exp()).abs().max()) < 0.1
         tokens = one.argmax(-1)
+
+
+def test_first_beam_step_runs_one_row_per_command(random_bert2bert):
+    """At the first step a command's k beams are copies (one live hypothesis): the batched and the
+    single search step one row per command then, k rows after."""
+    model, tok, codec, domain = random_bert2bert
+    lean, constraint = LeanBert2Bert(model), make_constraint("trie", domain, "raw", codec)
+    rows = []
+    step = lean.step
+    lean.step = lambda state, tokens: rows.append(len(tokens)) or step(state, tokens)
+    kw = dict(constraint=constraint, beam_size=4, max_new_tokens=14, max_source_tokens=64)
+    beam_batch(lean, tok, codec, COMMANDS[:3], **kw)
+    assert rows[0] == 3 and rows[1] == 3 * 4
+    rows.clear()
+    beam_lean(lean, tok, codec, COMMANDS[0], **kw)
+    assert rows[0] == 1 and rows[1] == 4
+
+
+def test_translate_batch_decodes_a_repeated_command_once(tiny_embedded):
+    from nl2ltl_ros.translation import Translator, TranslatorConfig
+
+    tr = Translator.load(tiny_embedded[0], TranslatorConfig(beam_size=3, top_k=3))
+    seen = []
+    decode = tr._decode
+    tr._decode = lambda inputs, lean=None: seen.extend(inputs) or decode(inputs, lean)
+    texts = [COMMANDS[0], COMMANDS[2], "  " + COMMANDS[0].replace(" ", "  ") + " ", COMMANDS[0]]
+    batch = tr.translate_batch(texts)
+    assert sorted(seen) == sorted([COMMANDS[0], COMMANDS[2]])
+    for got, text in zip(batch, texts):
+        alone = tr.translate(text)
+        assert got.formula == alone.formula and [c.text for c in got.candidates] == [c.text for c in alone.candidates]
+        assert got.confidence == pytest.approx(alone.confidence, abs=1e-3)
