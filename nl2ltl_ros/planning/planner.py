@@ -151,13 +151,17 @@ class Planner:
 
         note = ""
         shortcut_end = time.perf_counter() + (cfg.coarse_time_share + cfg.refine_time_share) * cfg.time_limit
-        for ccfg in coarse_configs(cfg, formula, self.world):
+        tried = 0.0  # seconds spent on coarser first tries, which the long second try pays for
+        for ccfg, retry in coarse_configs(cfg, formula, self.world):
             with timing.stage("coarse"):
+                t_try = time.perf_counter()
                 coarse = Planner(ccfg, self.world, self.dynamics).plan(formula, start=x0)
-                if coarse.status is PlanStatus.TIMEOUT and time.perf_counter() < deadline:
+                if retry and coarse.status is PlanStatus.TIMEOUT and time.perf_counter() < deadline:
                     # no incumbent in the short share (a loaded machine): once more with the long one
-                    longer = ccfg.replace(time_limit=max(ccfg.time_limit, COARSE_RETRY_SHARE * cfg.time_limit))
+                    longer = ccfg.replace(time_limit=max(ccfg.time_limit, COARSE_RETRY_SHARE * cfg.time_limit - tried))
                     coarse = Planner(longer, self.world, self.dynamics).plan(formula, start=x0)
+                elif not retry:
+                    tried += time.perf_counter() - t_try
             if not coarse.ok:
                 note = f" (coarse plan: {coarse.status.value})"
                 continue

@@ -79,17 +79,31 @@ def coarse_config(cfg: PlannerConfig, formula: Formula) -> Optional[PlannerConfi
 
 
 def coarse_configs(cfg: PlannerConfig, formula: Formula, world: World) -> list:
-    """The coarse plans to try in turn: ``coarse_factor``, and with obstacles also half of it,
+    """The coarse plans to try in turn, as ``(settings, retry)`` (``retry``: a timeout gets a
+    second, longer try before the next one).
+
+    Without obstacles, with ``coarser_first``: first ``2·coarse_factor`` (e.g. 5 steps of 4 s for
+    T = 40) when that still has ``MIN_COARSE_STEPS`` steps.  Its MILP is small enough to be
+    solved close to optimal within its share even on a loaded machine, where the ``coarse_factor``
+    MILP often stops at a poor first incumbent, and its visiting order is what the fine passes
+    cannot change; when it finds none (too few steps to fit the visits, or no time), the
+    ``coarse_factor`` plan follows.  That first try only plans paths that end hovering: a free
+    loop's period and phase in steps that long are more than the fine passes' windows can
+    repair (``G F`` patrols go straight to ``coarse_factor``).  With obstacles ``coarse_factor`` and then half of it,
     since a path through doorways spends a step per free cell it crosses (see :mod:`.cells`)
     and a coarse plan of few long steps often cannot fit."""
     first = coarse_config(cfg, formula)
     if first is None:
         return []
-    out = [first]
+    out = [(first, True)]
     if world.obstacles and cfg.coarse_factor // 2 > 1:
         second = coarse_config(cfg.replace(coarse_factor=cfg.coarse_factor // 2), formula)
         if second is not None:  # twice the steps, twice the time share
-            out.append(second.replace(time_limit=2 * second.time_limit))
+            out.append((second.replace(time_limit=2 * second.time_limit), True))
+    elif not world.obstacles and cfg.coarser_first and cfg.loop != "free":
+        coarser = coarse_config(cfg.replace(coarse_factor=2 * cfg.coarse_factor), formula)
+        if coarser is not None:  # hover only: a free loop's period and phase in such long steps
+            out.insert(0, (coarser.replace(loop="hover"), False))  # are too coarse to repair
     return out
 
 

@@ -28,6 +28,20 @@ def test_coarse_config_keeps_the_duration_and_skips_what_it_cannot_help():
     assert coarse_config(cfg, parse_infix("F ( a & X ( b ) )")) is None  # X counts steps
 
 
+def test_without_obstacles_a_coarser_hover_plan_is_tried_first_and_pays_the_long_retry():
+    from nl2ltl_ros.planning.refine import coarse_configs
+
+    f = parse_infix("F ( a & F ( b ) )")
+    cfg = small_config(horizon=40, dt=0.5, coarse_factor=4)
+    (first, retry1), (second, retry2) = coarse_configs(cfg, f, corridor())
+    assert (first.horizon, first.loop, retry1) == (5, "hover", False)  # 5 steps of 4 s, no second try
+    assert (second.horizon, second.loop, retry2) == (10, cfg.loop, True)
+    assert first.horizon * first.dt == pytest.approx(cfg.horizon * cfg.dt)
+    assert [c.horizon for c, _ in coarse_configs(cfg.replace(coarser_first=False), f, corridor())] == [10]
+    assert [c.horizon for c, _ in coarse_configs(cfg.replace(loop="free"), f, corridor())] == [10]
+    assert [c.horizon for c, _ in coarse_configs(cfg.replace(horizon=24), f, corridor())] == [6]  # 3 steps: too few
+
+
 @pytest.mark.parametrize("text", ["F ( b & F ( a ) )", "! ( c ) U ( b )", "F ( a & ! ( c ) ) & F ( b )"])
 def test_coarse_to_fine_plans_are_verified_and_near_the_optimum(text):
     world = corridor()
