@@ -95,7 +95,8 @@ def beam_batch(lean, tokenizer, codec: LabelCodec, texts: list[str], *, constrai
     while True:
         m = len(live)
         first = cur_len == 1  # the k rows of a command are still copies: step one row per command
-        logp = lean.step(state, running[:, 0 if first else slice(None), cur_len - 1].reshape(-1))  # (m or m·k, V)
+        can_win = None if first else torch.nonzero(run_scores.reshape(-1) > neg / 2).flatten()  # live beams
+        logp = lean.step(state, running[:, 0 if first else slice(None), cur_len - 1].reshape(-1), can_win)
         if constraint is not None:
             prefixes = [tuple(r) for r in running[:, :1 if first else k, 1:cur_len].reshape(len(logp), -1).tolist()]
             logp = logp + constraint.allowed_mask(prefixes, logp.shape[1])

@@ -126,7 +126,8 @@ def beam_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Opti
     improvable, cur_len = True, 1
     while True:
         first = cur_len == 1  # the k rows are still copies: step one
-        logp = lean.step(state, running[:1 if first else k, cur_len - 1])  # (k or 1, V)
+        live = None if first else torch.nonzero(run_scores > neg / 2).flatten()  # beams that can still win
+        logp = lean.step(state, running[:1 if first else k, cur_len - 1], live)  # (k or 1, V)
         if constraint is not None:
             prefixes = [tuple(r) for r in running[:1 if first else k, 1:cur_len].tolist()]
             logp = logp + constraint.allowed_mask(prefixes, logp.shape[1])

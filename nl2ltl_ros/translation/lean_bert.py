@@ -197,28 +197,41 @@ class LeanBert2Bert:
         keep = attention_mask.bool()[:, None, None, :]  # (N, 1, 1, S)
         return LeanDecodingState(self._encode(input_ids, keep), keep, rows_per_command)  # per command, not per row
 
-    def step(self, state: "LeanDecodingState", tokens: torch.Tensor) -> torch.Tensor:
-        """Feed ``tokens (B,)`` at the next position; log-probabilities (B, vocab) of what follows."""
+    def step(self, state: "LeanDecodingState", tokens: torch.Tensor, live: Optional[torch.Tensor] = None
+             ) -> torch.Tensor:
+        """Feed ``tokens (B,)`` at the next position; log-probabilities (B, vocab) of what follows.
+        ``live``: the indices of the rows whose distributions are needed (default all).  The others are
+        beams that can no longer win (score −∞ or about −1e9): no matrix product runs for them, their
+        log-probabilities are 0 and their cache rows hold no meaning (no live row reads them)."""
         if torch.is_inference_mode_enabled():  # the searches enter it once, not once per step
-            return self._step(state, tokens)
+            return self._step(state, tokens, live)
         with torch.inference_mode():
-            return self._step(state, tokens)
+            return self._step(state, tokens, live)
 
-    def _step(self, state: "LeanDecodingState", tokens: torch.Tensor) -> torch.Tensor:
+    def _step(self, state: "LeanDecodingState", tokens: torch.Tensor, live: Optional[torch.Tensor] = None
+              ) -> torch.Tensor:
         x = _embed(self._dec_emb, tokens[:, None], state.length)  # (B, 1, H)
         b = x.shape[0]
+        sub = None if live is None or len(live) == b else live
+
+        def rows(f, x):  # f(x) on the live rows only: zeros elsewhere
+            if sub is None:
+                return f(x)
+            y = f(x.index_select(0, sub))
+            return y.new_zeros((b,) + y.shape[1:]).index_copy_(0, sub, y)
+
         for i, L in enumerate(self._dec):
-            q, k, v = L.qkv(x).view(b, 3, L.heads, 1, -1).unbind(1)  # each (B, heads, 1, d)
+            q, k, v = rows(L.qkv, x).view(b, 3, L.heads, 1, -1).unbind(1)  # each (B, heads, 1, d)
             k, v = state.append(i, k, v)
-            x = _norm(x + L.o(F.scaled_dot_product_attention(q, k, v).reshape(b, 1, -1)), L.ln1)
+            x = _norm(x + rows(L.o, F.scaled_dot_product_attention(q, k, v).reshape(b, 1, -1)), L.ln1)
             # a command's rows all read the same encoder states: its k rows are one query block
             ck, cv = state.cross[i]  # (N, heads, S, d)
-            q = L.cq(x).view(ck.shape[0], -1, L.heads, ck.shape[-1]).transpose(1, 2)  # (N, heads, k, d)
+            q = rows(L.cq, x).view(ck.shape[0], -1, L.heads, ck.shape[-1]).transpose(1, 2)  # (N, heads, k, d)
             c = F.scaled_dot_product_attention(q, ck, cv, attn_mask=state.cross_mask)
-            x = _norm(x + L.co(c.transpose(1, 2).reshape(b, 1, -1)), L.ln2)
-            x = _norm(x + L.ff2(L.ff1(x)), L.ln3)
+            x = _norm(x + rows(L.co, c.transpose(1, 2).reshape(b, 1, -1)), L.ln2)
+            x = _norm(x + rows(lambda h: L.ff2(L.ff1(h)), x), L.ln3)
         state.length += 1
-        return self._out(_norm(self._t(x), self._tln))[:, 0].float().log_softmax(-1)
+        return rows(lambda h: self._out(_norm(self._t(h), self._tln))[:, 0].float().log_softmax(-1), x)
 
 
 class LeanDecodingState:

@@ -81,15 +81,22 @@ def test_first_beam_step_runs_one_row_per_command(random_bert2bert):
     single search step one row per command then, k rows after."""
     model, tok, codec, domain = random_bert2bert
     lean, constraint = LeanBert2Bert(model), make_constraint("trie", domain, "raw", codec)
-    rows = []
+    calls = []  # (rows stepped, rows whose distributions were computed)
     step = lean.step
-    lean.step = lambda state, tokens: rows.append(len(tokens)) or step(state, tokens)
+
+    def spy(state, tokens, can_win=None):
+        calls.append((len(tokens), len(tokens) if can_win is None else len(can_win)))
+        return step(state, tokens, can_win)
+
+    lean.step = spy
     kw = dict(constraint=constraint, beam_size=4, max_new_tokens=14, max_source_tokens=64)
     beam_batch(lean, tok, codec, COMMANDS[:3], **kw)
-    assert rows[0] == 3 and rows[1] == 3 * 4
-    rows.clear()
+    assert calls[0][0] == 3 and calls[1][0] == 3 * 4
+    batch, calls[:] = calls[:], []
     beam_lean(lean, tok, codec, COMMANDS[0], **kw)
-    assert rows[0] == 1 and rows[1] == 4
+    assert calls[0][0] == 1 and calls[1][0] == 4
+    # beams that can no longer win (score -inf or about -1e9) get no matrix products
+    assert any(live < rows for rows, live in batch) and any(live < rows for rows, live in calls)
 
 
 def test_translate_batch_decodes_a_repeated_command_once(tiny_embedded):
