@@ -17,15 +17,20 @@ MOVE = (
     ("navigate to", "navigating to"), ("proceed to", "proceeding to"),
     ("travel to", "traveling to"), ("make your way to", "making your way to"),
     ("get to", "getting to"), ("visit", "visiting"), ("reach", "reaching"),
-    ("head over to", "heading over to"),
+    ("head over to", "heading over to"), ("fly to", "flying to"), ("go directly to", "going directly to"),
+    ("go straight to", "going straight to"), ("move towards", "moving towards"),
 )
 #: entering makes sense for enclosed places only (rooms, areas), see ``is_enclosed``
 MOVE_ENCLOSED = (("enter", "entering"), ("move into", "moving into"), ("walk into", "walking into"),
                  ("go into", "going into"))
+#: changing level makes sense for storeys only (floors, levels), see ``ON_NOUNS``
+MOVE_LEVEL = (("go up to", "going up to"), ("go down to", "going down to"),
+              ("take the stairs to", "taking the stairs to"), ("fly up to", "flying up to"),
+              ("fly down to", "flying down to"))
 
 #: "until you X b" / "once you X a": arriving, base form after "you"
-ARRIVE = ("reach", "get to", "arrive at", "make it to", "are at")
-ARRIVING = ("reaching", "getting to", "arriving at", "making it to")
+ARRIVE = ("reach", "get to", "arrive at", "make it to", "are at", "go to", "have reached")
+ARRIVING = ("reaching", "getting to", "arriving at", "making it to", "going to")
 
 #: keep out of a place (imperative / gerund)
 AVOID = (
@@ -38,8 +43,8 @@ ENTER = ("go to", "enter", "go into", "visit", "pass through", "go through", "se
 ENTERING = ("going to", "entering", "going into", "visiting", "passing through", "going through")
 #: "without X b" for a goal that must merely not *be* in b (F(a ∧ ¬b)): no "through", which
 #: reads as "on the way" (¬b U a)
-VISITING = ("going to", "entering", "going into", "visiting", "being in")
-VISIT = ("go to", "enter", "go into", "visit", "set foot in")
+VISITING = ("going to", "entering", "going into", "visiting", "being in", "touching")
+VISIT = ("go to", "enter", "go into", "visit", "set foot in", "touch")
 #: crossing a place on the way somewhere (base form / gerund)
 THROUGH = (("go through", "going through"), ("pass through", "passing through"),
            ("travel through", "travelling through"), ("cut through", "cutting through"))
@@ -50,7 +55,11 @@ NEVER = ("never go to", "do not ever go to", "never enter", "never visit", "neve
 
 #: remain within a place (imperative / gerund); ``{prep}`` is in/on by the place's noun
 STAY = (("stay {prep}", "staying {prep}"), ("remain {prep}", "remaining {prep}"),
-        ("keep to", "keeping to"), ("stay within", "staying within"))
+        ("keep to", "keeping to"), ("stay within", "staying within"), ("remain within", "remaining within"))
+#: leave a place, after a negation ("do not X b", "without X b")
+LEAVE = (("leave", "leaving"), ("navigate away from", "navigating away from"), ("move away from", "moving away from"),
+         ("step outside of", "stepping outside of"), ("move outside of", "moving outside of"),
+         ("fly out of", "flying out of"), ("go outside", "going outside"))
 
 #: sequencing connective between two clauses ("A, then B"); order-preserving only
 THEN = ("and then", "then", "after that", "and after that", "afterwards", "next", "and next",
@@ -58,6 +67,9 @@ THEN = ("and then", "then", "after that", "and after that", "afterwards", "next"
 
 #: places you are "on" rather than "in" (the head noun of the referring expression)
 ON_NOUNS = frozenset({"floor", "level", "storey", "story", "table", "roof", "deck"})
+#: storeys: you go up or down to them, and they partition a building, so staying on one is
+#: keeping off all the others ("avoid the first and third floors" = stay on the second)
+LEVEL_NOUNS = frozenset({"floor", "level", "storey", "story"})
 #: places you can "enter"
 ENCLOSED_NOUNS = frozenset({"room", "area", "space", "zone", "office", "kitchen", "hall", "region"})
 

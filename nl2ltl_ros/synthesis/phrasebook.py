@@ -7,7 +7,7 @@ that back-translation writes; the rest are paraphrases.
 
 Order rule, checked by ``test/synthesis/test_meaning.py``: in a ``sequence``
 template ``a`` happens first, so ``b`` may be mentioned first only after
-"before", "after", "via", "through", "but … first" or "once".  Templates that
+"before", "after", "via", "through", "by", "but … first" or "once".  Templates that
 put an avoided place before the goal (``avoid_until``) always negate it.
 """
 
@@ -45,8 +45,30 @@ PHRASEBOOK: dict[str, tuple[str, ...]] = {
         "{go:a} , and then {b} at last",
         "{go:b} , {passing:a}",
         "{go:b} , {passing:a} on the way",
+        "{go:b} by first {going:a}",
+        "{go:b} by {going:a} first",
+        "{go:b} by {passing:a}",
+        "{go:b} by touching {a}",
+        "from {a} , {go:b}",
+        "{through:a} and {go:b}",
+        "{through:a} , {then} {go:b}",
+        "{through:a} before {going:b}",
+        "always go through {a} to get to {b}",
+        "{go:a} , then on to {b}",
     ),
     "chain": ("{chain}",),
+    # F(a & !b) said with "always" / "never": strictly F a & G !b, which is how people say
+    # F(a & !b) in a domain without that formula; used there only (rules paraphraser)
+    "visit_while_never": (
+        "always {avoid:b} and {go:a}",
+        "always {avoid:b} , {go:a}",
+        "{go:a} while always {avoiding:b}",
+        "always {avoid:b} while {going:a}",
+        "{go:a} but never {visit:b}",
+        "{go:a} , and never {visit:b}",
+        "never {visit:b} , {go:a}",
+        "{go:a} and {avoid:b} at all times",
+    ),
     "visit_while_not": (
         "{go:a} , and {avoid:b}",
         "{go:a} while {avoiding:b}",
@@ -58,6 +80,8 @@ PHRASEBOOK: dict[str, tuple[str, ...]] = {
         "{without_visiting:b} , {go:a}",
         "{go:a} and do not {visit:b}",
         "do not {visit:b} , {go:a}",
+        "{go:a} {avoiding:b}",
+        "{go:a} , but do not {visit:b}",
     ),
     "visit_avoid_always": (
         "{go:a} , and {never:b}",
@@ -90,6 +114,25 @@ PHRASEBOOK: dict[str, tuple[str, ...]] = {
         "{go:a} without stepping outside {b}",
         "{go:a} , but never move outside {b}",
         "{go:a} by only moving within {b}",
+        "{go:a} without ever leaving {b}",
+        "do not {leave:b} and {go:a}",
+        "{go:a} and do not {leave:b}",
+        "{go:a} but do not {leave:b}",
+        "{go:a} without {leaving:b}",
+        "without {leaving:b} , {go:a}",
+        "{go:a} {staying:b}",
+        "while {staying:b} , {go:a}",
+        "{stay:b} to {go:a}",
+        "{go:a} and {stay:b}",
+        "{go:a} by only flying within {b}",
+        "{go:a} by only stepping in {b}",
+        "{go:a} only through {b}",
+        "{go:a} from {b} only",
+        "avoid {others:b} and {go:a}",
+        "{go:a} while avoiding {others:b}",
+        "{go:a} , avoiding {others:b}",
+        "stay off {others:b} and {go:a}",
+        "do not go to {others:b} , just {go:a}",
     ),
     "avoid_until": (
         "{avoid:a} until you {reach:b}",
@@ -110,6 +153,17 @@ PHRASEBOOK: dict[str, tuple[str, ...]] = {
         "{go:b} but do not {through:a} first",
         "{avoid:a} on your way to {b}",
         "{avoid:a} and {go:b} ; once you {reach:b} you may go to {a}",
+        "{go:b} {without:a} . if you have reached {b} , you may {go:a}",
+        "{go:b} while {avoiding:a} . once you {reach:b} you can {go:a}",
+        "{go:b} , {avoiding:a} . if you reached {b} , then you can {go:a} or stay there",
+        "{avoid:a} and {go:b} . after you {reach:b} you may {go:a} or {stay:b}",
+        "{go:b} but {avoid:a} on the way . then you can {go:a}",
+        "{avoid:a} until after you {reach:b}",
+        "always avoid going to {b} through {a}",
+        "{go:b} , and always avoid going through {a} on the way",
+        "{avoid:a} until after {going:b}",
+        "{go:b} , but do not first {through:a}",
+        "do not {through:a} on your way to {b}",
     ),
     "stay_until": (
         "{stay:a} until you {reach:b}",

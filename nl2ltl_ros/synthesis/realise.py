@@ -15,6 +15,9 @@ frame roles it applies to::
     {through:a} / {passing:a}  "pass through a" / "passing through a"
     {never:a}      "never go to a"
     {stay:a} {staying:a}        remain in/on a
+    {leave:a} {leaving:a}       go out of a, after a negation ("do not navigate away from a")
+    {others:a}     the places that partition the space with a, a storey ("the first and third
+                   floors" for the second): only for roles that ``fillable`` accepts
     {then}         sequencing connective           ("and then")
     {np_or:a,b} {go_or:a,b} {going_or:a,b}   disjunction, "the blue or red room"
     {chain}        a sequence of any length over roles a0, a1, …
@@ -98,7 +101,8 @@ class Realiser:
         return "on" if lx.head_noun(np) in lx.ON_NOUNS else "in"
 
     def _move(self, np: str) -> tuple[str, str]:
-        verbs = lx.MOVE + (lx.MOVE_ENCLOSED if self._enclosed(np) else ())
+        verbs = lx.MOVE + (lx.MOVE_ENCLOSED if self._enclosed(np) else ()) + (
+            lx.MOVE_LEVEL if lx.head_noun(np) in lx.LEVEL_NOUNS else ())
         return self.choose.pick(prefer_first(verbs, 0.3))
 
     def _enter_words(self, np: str, words: Sequence[str]) -> Sequence[str]:
@@ -140,6 +144,10 @@ class Realiser:
         if kind in ("stay", "staying"):
             verb = self.choose.pick(lx.STAY)[kind == "staying"].format(prep=self._prep(np))
             return f"{verb} {np}"
+        if kind in ("leave", "leaving"):
+            return f"{self.choose.pick(lx.LEAVE)[kind == 'leaving']} {np}"
+        if kind == "others":
+            return self._others(names[0])
         if kind == "then":
             return self.choose.pick(lx.THEN)
         if kind in ("np_or", "go_or", "going_or"):
@@ -157,6 +165,35 @@ class Realiser:
             return phrase
         verb = self._move(first)[kind == "going_or"]
         return f"{verb} {'either ' if self.choose.pick((False, True)) else ''}{phrase}"
+
+    def level_mates(self, name: str) -> list[str]:
+        """The other storeys of ``name``'s building (the APs sharing its storey tag), or []."""
+        ap = self.domain.ap(name)
+        if lx.head_noun(ap.phrase) not in lx.LEVEL_NOUNS:
+            return []
+        tags = set(ap.tags)
+        return [o.name for o in self.domain.aps
+                if o.name != name and tags & set(o.tags) and lx.head_noun(o.phrase) in lx.LEVEL_NOUNS]
+
+    def _others(self, name: str) -> str:
+        mates = [self.domain.ap(m).phrase for m in self.level_mates(name)]
+        if not mates:
+            raise TemplateError(f"{{others}} needs a storey with other storeys, got {name!r}")
+        words = [m.split() for m in mates]
+        shared = all(len(w) == 3 and w[0] == words[0][0] and w[2] == words[0][2] for w in words)
+        if len(mates) > 1 and shared and self.choose.pick((False, True)):
+            # "the first floor", "the third floor" → "the first and third floors"
+            head = words[0][2] + self.choose.pick(("s", ""))
+            return f"{words[0][0]} {' , '.join(w[1] for w in words[:-1])} and {words[-1][1]} {head}"
+        return " , ".join(mates[:-1]) + (" and " if len(mates) > 1 else "") + mates[-1]
+
+    def fillable(self, template: str, roles: Mapping[str, str]) -> bool:
+        """Can ``template`` be said of these roles ({others:b} needs b to be a storey)?"""
+        for m in SLOT.finditer(template):
+            if m.group(1) == "others" and not all(
+                    r in roles and self.level_mates(roles[r]) for r in (m.group(2) or "").split(",")):
+                return False
+        return True
 
     # --- templates ----------------------------------------------------------
     def fill(self, template: str, roles: Mapping[str, str]) -> str:

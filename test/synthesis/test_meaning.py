@@ -15,7 +15,7 @@ from nl2ltl_ros.synthesis import backtranslate
 from nl2ltl_ros.synthesis.paraphrase.rules import RulesConfig, RulesParaphraser
 
 COLOURS = ("blue", "green", "red", "yellow", "purple", "orange")
-NEGATIONS = {"avoid", "avoiding", "not", "never", "without", "away", "out", "clear", "don't", "no"}
+NEGATIONS = {"avoid", "avoiding", "not", "never", "without", "away", "out", "clear", "don't", "n't", "no"}
 
 
 def _paraphrases(domain, text: str, n: int = 60, seeds=range(4), noise: float = 0.0):
@@ -54,9 +54,10 @@ def _first_reached(sentence: str, x: str, y: str) -> str:
         later = [c for c in (x, y) if c in w[i + 1:]]
         return min(later, key=lambda c: w.index(c, i + 1)) if later else None
 
-    # "go to Y via X", "go through X to Y", "by way of X": the marker's object comes first
+    # "go to Y via X", "go through X to Y", "by way of X", "go to Y by (first) touching X":
+    # the marker's object comes first
     for i, t in enumerate(w):
-        if t in ("via", "through") or (t == "of" and i > 0 and w[i - 1] == "way"):
+        if t in ("via", "through", "by") or (t == "of" and i > 0 and w[i - 1] == "way"):
             if named_after(i):
                 return named_after(i)
     # "before B", "after A", "once you reach A": the clause names the later / earlier place
@@ -79,6 +80,8 @@ def test_the_order_oracle_reads_hand_written_commands():
     assert _first_reached("go to the red room , but go to the blue room first", "blue", "red") == "blue"
     assert _first_reached("go to the red room , then the blue room", "blue", "red") == "red"
     assert _first_reached("visit the red room before the blue room", "blue", "red") == "red"
+    assert _first_reached("go to the red room by first going to the blue room", "blue", "red") == "blue"
+    assert _first_reached("from the blue room , go to the red room", "blue", "red") == "blue"
 
 
 @pytest.mark.parametrize("domain_name,text,first,second", [
@@ -126,12 +129,13 @@ def test_stay_within_keeps_the_region_as_the_one_not_left():
     dom = load_domain("drone")
     f, outs = _paraphrases(dom, "F landmark_1 & G blue_room")
     stay_words = {"stay", "remain", "staying", "remaining", "keep", "keeping", "leave", "leaving", "within", "inside",
-                  "outside"}  # "never move outside b", "without stepping outside b"
+                  "outside", "away", "out", "only", "in"}  # "never move outside b", "navigate away from b",
+    # "fly out of b", "only through b", "by only stepping in b"
     for p in outs:
         w = p.text.split()
         i = w.index("blue")
-        assert stay_words & set(w[max(0, i - 4): i]), p.text
-        assert not _negated(p.text, "blue", window=2) or {"leave", "leaving", "outside"} & set(w), p.text
+        assert stay_words & set(w[max(0, i - 4): i] + w[i + 1: i + 2]), p.text  # or "from b only"
+        assert not _negated(p.text, "blue", window=2) or {"leave", "leaving", "outside", "away", "out"} & set(w), p.text
 
 
 def test_either_reordering_relabels_with_an_equivalent_formula_in_mention_order():

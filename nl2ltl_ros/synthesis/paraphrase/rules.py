@@ -25,6 +25,7 @@ import random
 from dataclasses import dataclass
 
 from ...domain import Domain
+from ...ltl import parse_infix
 from ...ltl.ast import Formula, rename_atoms
 from ..backtranslate import BackTranslator
 from ..frames import match_frame
@@ -84,14 +85,24 @@ class RulesParaphraser:
                     swapped = rename_atoms(f, {roles[x]: roles[y], roles[y]: roles[x]})
                     if swapped in self.domain.formula_set or f not in self.domain.formula_set:
                         roles[x], roles[y], label = roles[y], roles[x], swapped
-            text = Realiser(self.domain, choose).fill(rng.choice(PHRASEBOOK[frame.kind]), roles)
-            return text, label
+            realiser = Realiser(self.domain, choose)
+            templates = [t for t in self.templates(frame.kind, roles) if realiser.fillable(t, roles)]
+            return realiser.fill(rng.choice(templates), roles), label
         if kind == "template":
             text = template_sentence(self.domain, f, choose) or source
             return nz.substitute_synonyms(text, rng, self.config.synonym_rate), f
         if kind == "compositional":
             return BackTranslator(self.domain, choose)(f), f
         return nz.substitute_synonyms(source.lower(), rng, self.config.synonym_rate), f
+
+    def templates(self, kind: str, roles: dict[str, str]) -> tuple[str, ...]:
+        """The frame's phrasings; F(a & !b) also takes "always avoid b" / "never b" wordings
+        where the domain cannot say F a & G !b (people use them for the formula it has)."""
+        if kind == "visit_while_not":
+            strict = parse_infix(f"F {roles['a']} & G !{roles['b']}")
+            if strict not in self.domain.formula_set:
+                return PHRASEBOOK[kind] + PHRASEBOOK["visit_while_never"]
+        return PHRASEBOOK[kind]
 
     def register(self, text: str, rng: random.Random) -> str:
         c, r = self.config, rng.random()
