@@ -25,6 +25,6 @@
     continuous_semantics: true
     coarse_factor: 4          # coarse-to-fine: schedule from a T/4-step plan (0: off)
     coarse_time_share: 0.06   # once more with 0.3 of the limit when the coarse plan found none
-    refine_time_share: 0.03   # the fine MILPs near the coarse plan's schedule (+ what the coarse plan left): then the best plan
+    refine_time_share: 0.025  # the fine MILPs near the coarse plan's schedule (+ what the coarse plan left): then the best plan
     coarser_first: true       # no obstacles: first a T/8-step plan ending hovering, then T/4 when it finds none
     refine_window: 2          # local search: fine steps a binary may move from the best schedule per pass

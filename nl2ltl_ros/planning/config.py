@@ -83,7 +83,7 @@ class PlannerConfig:
     continuous_semantics: bool = field(default=True, metadata=meta("X-free formulas: hold the formula on the continuous path between knots too, not only at the knots"))
     coarse_factor: int = field(default=4, metadata=meta("Plan first with T/r steps of r*dt and solve the full MILP near that schedule (0 or 1: off)", 0, 20))
     coarse_time_share: float = field(default=0.06, metadata=meta("Share of time_limit the coarse plan may use (once more with 0.3 of time_limit when it found none)", 0.01, 0.99))
-    refine_time_share: float = field(default=0.03, metadata=meta("Share of time_limit the fine MILPs near the coarse plan's schedule may use (plus what the coarse plan left of its share) before the best plan is taken", 0.01, 0.99))
+    refine_time_share: float = field(default=0.025, metadata=meta("Share of time_limit the fine MILPs near the coarse plan's schedule may use (plus what the coarse plan left of its share) before the best plan is taken", 0.01, 0.99))
     coarser_first: bool = field(default=True, metadata=meta("Without obstacles, plan first with twice the coarse step (T/(2r) steps, when at least 5) and fall back to T/r steps when that finds none"))
     refine_window: int = field(default=2, metadata=meta("Local search: fine steps each binary may move from the best plan's schedule per pass", 1, 20))
 

@@ -42,6 +42,10 @@ from .world import World, load_world
 # limit once more: its MILP has a quarter of the full one's binaries, so it is the better bet.
 COARSE_RETRY_SHARE = 0.3
 MIN_PASS = 0.1  # s; a local-search pass started with less left only builds a model it cannot solve
+# MIP gap of the snap and local-search passes: with the effort bound as a cut, the 0.2 gap lets HiGHS stop
+# at any plan within 20% of that bound, often no better than the plan the pass started from (5%: a plan
+# that close to the bound is certified anyway)
+PASS_GAP = 0.05
 
 
 class PlanError(Exception):
@@ -247,7 +251,8 @@ class Planner:
         if left <= 0:
             return SolveOutcome(Outcome.TIMEOUT, "the time limit ran out while building the MILP", 0.0, sizes=sizes)
         with timing.stage("solve"):
-            out = solve(model, cfg, left)
+            # a restricted pass must beat the best plan, not its own weak bound by mip_gap
+            out = solve(model, cfg if coarse is None else cfg.replace(mip_gap=min(cfg.mip_gap, PASS_GAP)), left)
         out.sizes = sizes
         if coarse is not None:
             out.dual_bound = math.nan  # a bound of the restricted model, not of the problem
