@@ -89,7 +89,7 @@ def coarse_configs(cfg: PlannerConfig, formula: Formula, world: World) -> list:
     cannot change; when it finds none (too few steps to fit the visits, or no time), the
     ``coarse_factor`` plan follows.  That first try only plans paths that end hovering: a free
     loop's period and phase in steps that long are more than the fine passes' windows can
-    repair (``G F`` patrols go straight to ``coarse_factor``).  With obstacles ``coarse_factor`` and then half of it,
+    repair; formulas whose ``G F`` targets have no common point (so no plan can hover) skip it.  With obstacles ``coarse_factor`` and then half of it,
     since a path through doorways spends a step per free cell it crosses (see :mod:`.cells`)
     and a coarse plan of few long steps often cannot fit."""
     first = coarse_config(cfg, formula)
@@ -100,11 +100,22 @@ def coarse_configs(cfg: PlannerConfig, formula: Formula, world: World) -> list:
         second = coarse_config(cfg.replace(coarse_factor=cfg.coarse_factor // 2), formula)
         if second is not None:  # twice the steps, twice the time share
             out.append((second.replace(time_limit=2 * second.time_limit), True))
-    elif not world.obstacles and cfg.coarser_first and cfg.loop != "free":
+    elif not world.obstacles and cfg.coarser_first and cfg.loop != "free" and _may_hover(formula, world):
         coarser = coarse_config(cfg.replace(coarse_factor=2 * cfg.coarse_factor), formula)
         if coarser is not None:  # hover only: a free loop's period and phase in such long steps
             out.insert(0, (coarser.replace(loop="hover"), False))  # are too coarse to repair
     return out
+
+
+def _may_hover(formula: Formula, world: World) -> bool:
+    """False when no plan can end hovering: the boxes of the targets its loop must visit again and
+    again (``G F`` operands, response cycles; :func:`~.bounds._targets`) have no common point."""
+    from .bounds import _box, _targets
+
+    boxes = [_box(t, world) for t in _targets(formula)[1]]
+    if len(boxes) < 2 or any(b is None for b in boxes):
+        return True
+    return bool(np.all(np.max([b[0] for b in boxes], axis=0) <= np.min([b[1] for b in boxes], axis=0)))
 
 
 def as_plan(out, cfg: PlannerConfig) -> PlanResult:
