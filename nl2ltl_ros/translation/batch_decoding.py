@@ -10,6 +10,11 @@ together.  The algorithms are :func:`~.decoding.greedy_lean` and
 command gets the same beams and scores as on its own (up to float rounding
 of the padded matrix products); a command whose search has ended leaves the
 batch, so it cannot be changed by the steps the others still take.
+
+Work skipped, in both searches: the first step runs one row per command (its
+``k`` beams are still copies of the start), and beams that can no longer win
+(score −∞ or about −1e9, a quarter of the running rows on drone golden-dev) get
+no matrix products (``LeanBert2Bert.step``'s ``live``).
 """
 
 from __future__ import annotations
