@@ -82,14 +82,22 @@ class _Dense:
         self.w = torch.cat([m.weight for m in modules]).detach().to(dtype)
         self.b = torch.cat([m.bias for m in modules]).detach().to(dtype)
         self.gelu = gelu
-        self.packed = None
+        self.packed = self.emulated = None
         if dtype == torch.bfloat16 and _onednn_bf16():
             self.packed = torch.ops.mkldnn._reorder_linear_weight(self.w, None)
+        elif dtype == torch.bfloat16:
+            # No oneDNN bfloat16 here: compute as oneDNN would (bfloat16 inputs and weights,
+            # float32 sums and GELU, one rounding at the end). F.linear in bfloat16 rounds
+            # before the GELU, which moved a probability by 0.15 on a random test model.
+            self.emulated = (self.w.float(), self.b.float())
 
     def __call__(self, x: torch.Tensor) -> torch.Tensor:
         if self.packed is not None:
             return torch.ops.mkldnn._linear_pointwise(x, self.packed, self.b, "gelu" if self.gelu else "none", [],
                                                       "none" if self.gelu else "")
+        if self.emulated is not None:
+            y = F.linear(x.float(), *self.emulated)
+            return (F.gelu(y) if self.gelu else y).to(x.dtype)
         y = F.linear(x, self.w, self.b)
         return F.gelu(y) if self.gelu else y
 
