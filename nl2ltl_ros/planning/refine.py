@@ -89,7 +89,9 @@ def coarse_configs(cfg: PlannerConfig, formula: Formula, world: World) -> list:
     cannot change; when it finds none (too few steps to fit the visits, or no time), the
     ``coarse_factor`` plan follows.  That first try only plans paths that end hovering: a free
     loop's period and phase in steps that long are more than the fine passes' windows can
-    repair; formulas whose ``G F`` targets have no common point (so no plan can hover) skip it.  With obstacles ``coarse_factor`` and then half of it,
+    repair; formulas whose ``G F`` targets have no common point (so no plan can hover) skip it,
+    and so do formulas that avoid a region all along (``G ¬χ``, an obstacle in effect) and
+    chains of as many ordered visits as the try has steps after the start.  With obstacles ``coarse_factor`` and then half of it,
     since a path through doorways spends a step per free cell it crosses (see :mod:`.cells`)
     and a coarse plan of few long steps often cannot fit."""
     first = coarse_config(cfg, formula)
@@ -100,11 +102,29 @@ def coarse_configs(cfg: PlannerConfig, formula: Formula, world: World) -> list:
         second = coarse_config(cfg.replace(coarse_factor=cfg.coarse_factor // 2), formula)
         if second is not None:  # twice the steps, twice the time share
             out.append((second.replace(time_limit=2 * second.time_limit), True))
-    elif not world.obstacles and cfg.coarser_first and cfg.loop != "free" and _may_hover(formula, world):
+    elif not world.obstacles and cfg.coarser_first and cfg.loop != "free" and _may_hover(formula, world) \
+            and not _avoids_always(formula):
         coarser = coarse_config(cfg.replace(coarse_factor=2 * cfg.coarse_factor), formula)
-        if coarser is not None:  # hover only: a free loop's period and phase in such long steps
+        if coarser is not None and _longest_chain(formula) < coarser.horizon - 1:  # hover only: a free loop's period and phase in such long steps
             out.insert(0, (coarser.replace(loop="hover"), False))  # are too coarse to repair
     return out
+
+
+def _longest_chain(formula: Formula) -> int:
+    """The most visits some conjunct orders (``F (a & F (b & …))``, responses): a plan of ``n``
+    steps has ``n − 1`` knots after the start, too few to accelerate between that many visits."""
+    from .bounds import _targets
+
+    return max((len(c) for c in _targets(formula)[0]), default=0)
+
+
+def _avoids_always(formula: Formula) -> bool:
+    """Whether a conjunct is ``G ¬χ``: a region avoided all along acts like an obstacle, and steps
+    of 4 s pass it with detours the fine passes cannot straighten (as with walls, see above)."""
+    from .precheck import conjuncts
+
+    return any(isinstance(c, Unary) and c.op is Op.GLOBALLY and isinstance(c.operand, Unary)
+               and c.operand.op is Op.NOT for c in conjuncts(formula))
 
 
 def _may_hover(formula: Formula, world: World) -> bool:
