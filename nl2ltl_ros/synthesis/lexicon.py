@@ -18,7 +18,7 @@ MOVE = (
     ("travel to", "traveling to"), ("make your way to", "making your way to"),
     ("get to", "getting to"), ("visit", "visiting"), ("reach", "reaching"),
     ("head over to", "heading over to"), ("fly to", "flying to"), ("go directly to", "going directly to"),
-    ("go straight to", "going straight to"), ("move towards", "moving towards"),
+    ("go straight to", "going straight to"), ("move towards", "moving towards"), ("advance to", "advancing to"),
 )
 #: entering makes sense for enclosed places only (rooms, areas), see ``is_enclosed``
 MOVE_ENCLOSED = (("enter", "entering"), ("move into", "moving into"), ("walk into", "walking into"),
@@ -31,6 +31,10 @@ MOVE_LEVEL = (("go up to", "going up to"), ("go down to", "going down to"),
 #: "until you X b" / "once you X a": arriving, base form after "you"
 ARRIVE = ("reach", "get to", "arrive at", "make it to", "are at", "go to", "have reached")
 ARRIVING = ("reaching", "getting to", "arriving at", "making it to", "going to")
+#: "if you X b" / "until after you X b": having arrived (after "you")
+REACHED = ("reached", "have reached", "got to", "arrived at", "have been to", "'ve gone to", "have gone to")
+#: "you may X a or Y" once a wait is over: what the robot may then do besides going on
+OR_DONE = ("or stay there", "or be done", "or just stay put", "or stop there")
 
 #: keep out of a place (imperative / gerund)
 AVOID = (
@@ -65,6 +69,9 @@ LEAVE = (("leave", "leaving"), ("navigate away from", "navigating away from"), (
 THEN = ("and then", "then", "after that", "and after that", "afterwards", "next", "and next",
         "later", "and later", "subsequently", "and finally")
 
+#: words of a domain's name or description that mark a flying robot: only its commands say "fly"
+AERIAL_WORDS = frozenset({"drone", "quadrotor", "quadcopter", "uav", "aerial", "multirotor"})
+
 #: places you are "on" rather than "in" (the head noun of the referring expression)
 ON_NOUNS = frozenset({"floor", "level", "storey", "story", "table", "roof", "deck"})
 #: storeys: you go up or down to them, and they partition a building, so staying on one is
@@ -72,6 +79,12 @@ ON_NOUNS = frozenset({"floor", "level", "storey", "story", "table", "roof", "dec
 LEVEL_NOUNS = frozenset({"floor", "level", "storey", "story"})
 #: places you can "enter"
 ENCLOSED_NOUNS = frozenset({"room", "area", "space", "zone", "office", "kitchen", "hall", "region"})
+
+#: closings of a command that ends at a goal ("go to a , then b and stop"); no logic in them
+ENDINGS = ("and stop", "and stop there", "and wait there")
+#: frames whose commands end at a goal, where an ending may follow
+ENDS_AT_GOAL = frozenset({"visit", "sequence", "chain", "visit_within", "visit_while_not",
+                          "visit_avoid_always", "either_then"})
 
 #: register wrappers; ``{s}`` is a clause that starts with an imperative verb
 POLITE = ("please {s}", "{s} , please", "could you {s}", "can you {s}", "would you {s}",

@@ -8,6 +8,8 @@ frame roles it applies to::
                    or the AP's own action, "push the chair into the blue room")
     {going:a}      gerund of {go:a}                    ("heading to the blue room")
     {reach:a} {reaching:a}      arriving, after "you" / as gerund
+    {reached:a}    having arrived, after "you"        ("if you have reached a")
+    {or_done}      what else may follow a wait         ("or stay there")
     {avoid:a} {avoiding:a}      keep out of a
     {enter:a} {entering:a}      after a negation    ("do not enter a")
     {without:a}    "without entering a"
@@ -43,6 +45,12 @@ ENTER_SLOTS = {
     "visit": ("", lx.VISIT), "without_visiting": ("without ", lx.VISITING), "never": ("", lx.NEVER),
 }
 SLOT = re.compile(r"\{(\w+)(?::([\w,]+))?\}")
+
+
+def _flies(words) -> bool:
+    """Does a verb entry or template say "fly"?"""
+    text = " ".join(words) if isinstance(words, tuple) else str(words)
+    return bool(re.search(r"\bfl(y|ying|ies)\b", text))
 
 
 class TemplateError(ValueError):
@@ -85,6 +93,15 @@ class Realiser:
 
     def __init__(self, domain: Domain, chooser: Chooser | None = None):
         self.domain, self.choose = domain, chooser or FirstChoice()
+        words = set(re.findall(r"\w+", f"{domain.name} {domain.description}".lower()))
+        self.aerial = bool(words & lx.AERIAL_WORDS)
+
+    def _ground(self, verbs: Sequence[T]) -> Sequence[T]:
+        """``verbs`` without the flying ones unless the robot flies."""
+        if self.aerial:
+            return verbs
+        kept = [v for v in verbs if not _flies(v)]
+        return kept or verbs
 
     # --- words for one AP ---------------------------------------------------
     def np(self, name: str) -> str:
@@ -103,7 +120,7 @@ class Realiser:
     def _move(self, np: str) -> tuple[str, str]:
         verbs = lx.MOVE + (lx.MOVE_ENCLOSED if self._enclosed(np) else ()) + (
             lx.MOVE_LEVEL if lx.head_noun(np) in lx.LEVEL_NOUNS else ())
-        return self.choose.pick(prefer_first(verbs, 0.3))
+        return self.choose.pick(prefer_first(self._ground(verbs), 0.3))
 
     def _enter_words(self, np: str, words: Sequence[str]) -> Sequence[str]:
         if self._enclosed(np):
@@ -134,6 +151,10 @@ class Realiser:
             return f"{self.choose.pick(lx.ARRIVE)} {np}"
         if kind == "reaching":
             return f"{self.choose.pick(lx.ARRIVING)} {np}"
+        if kind == "reached":
+            return f"{self.choose.pick(lx.REACHED)} {np}"
+        if kind == "or_done":
+            return self.choose.pick(lx.OR_DONE)
         if kind in ("avoid", "avoiding"):
             return f"{self.choose.pick(lx.AVOID)[kind == 'avoiding']} {np}"
         if kind in ENTER_SLOTS:  # verbs of going into a place, by how the slot phrases them
@@ -145,7 +166,7 @@ class Realiser:
             verb = self.choose.pick(lx.STAY)[kind == "staying"].format(prep=self._prep(np))
             return f"{verb} {np}"
         if kind in ("leave", "leaving"):
-            return f"{self.choose.pick(lx.LEAVE)[kind == 'leaving']} {np}"
+            return f"{self.choose.pick(self._ground(lx.LEAVE))[kind == 'leaving']} {np}"
         if kind == "others":
             return self._others(names[0])
         if kind == "then":
@@ -188,7 +209,10 @@ class Realiser:
         return " , ".join(mates[:-1]) + (" and " if len(mates) > 1 else "") + mates[-1]
 
     def fillable(self, template: str, roles: Mapping[str, str]) -> bool:
-        """Can ``template`` be said of these roles ({others:b} needs b to be a storey)?"""
+        """Can ``template`` be said of these roles ({others:b} needs b to be a storey; "fly"
+        needs a flying robot)?"""
+        if not self.aerial and _flies(template):
+            return False
         for m in SLOT.finditer(template):
             if m.group(1) == "others" and not all(
                     r in roles and self.level_mates(roles[r]) for r in (m.group(2) or "").split(",")):

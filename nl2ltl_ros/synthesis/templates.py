@@ -30,7 +30,7 @@ def check_templates(domain: Domain) -> None:
             for m in SLOT.finditer(t):
                 kind, args = m.group(1), m.group(2)
                 ok = all(r in s.placeholders for r in args.split(",")) if args else (
-                    kind in s.placeholders or kind == "then")
+                    kind in s.placeholders or kind in ("then", "or_done"))
                 if not ok:
                     raise TemplateError(
                         f"domain {domain.name!r}, structure {s.name!r}: template {t!r} uses "

@@ -111,18 +111,30 @@ def test_collapse_and_negation_oracles_on_hand_written_commands():
     assert not _negated(_collapse(dom, "go to the green room , then the red room"), "green")
 
 
-@pytest.mark.parametrize("domain_name,text,goal,avoided", [
-    ("drone", "!purple_room U blue_room", "blue", "purple"),
-    ("drone", "F(red_room & !green_room)", "red", "green"),
-    ("cleanup", "F green_room & G !yellow_room", "green", "yellow"),
+def _permitted_after(sentence: str, goal: str, avoided: str) -> bool:
+    """"go to B ; once you reached B you may go to A": A is first named as allowed after B."""
+    w = sentence.replace(",", " , ").split()
+    i = w.index(avoided)
+    return goal in w[:i] and bool({"may", "can"} & set(w[max(0, i - 7): i]))
+
+
+@pytest.mark.parametrize("domain_name,text,goal,avoided,until", [
+    ("drone", "!purple_room U blue_room", "blue", "purple", True),
+    ("drone", "F(red_room & !green_room)", "red", "green", False),
+    ("cleanup", "F green_room & G !yellow_room", "green", "yellow", False),
 ])
-def test_avoided_place_is_always_negated_and_the_goal_never(domain_name, text, goal, avoided):
+def test_avoided_place_is_always_negated_and_the_goal_never(domain_name, text, goal, avoided, until):
     dom = load_domain(domain_name)
     f, outs = _paraphrases(dom, text)
+    permitted = 0
     for p in outs:
         assert p.formula == f
-        assert _negated(p.text, avoided, window=6), p.text
+        if until and _permitted_after(p.text, goal, avoided):  # only an "until" may say it this way
+            permitted += 1
+        else:
+            assert _negated(p.text, avoided, window=6), p.text
         assert not _negated(p.text, goal, window=2), p.text
+    assert permitted < len(outs) // 4  # most say the avoidance outright
 
 
 def test_stay_within_keeps_the_region_as_the_one_not_left():

@@ -86,3 +86,12 @@ def test_always_avoid_wording_only_where_the_domain_lacks_f_a_and_g_not_b():
         para = RulesParaphraser(cleanup, RulesConfig(seed=0, noise=0.0))
         outs = para.paraphrase(backtranslate(loose, cleanup), loose, 40)
         assert not any({"always", "never"} & set(p.text.split()) for p in outs)
+
+
+def test_only_a_flying_robot_is_told_to_fly():
+    drone, cleanup = load_domain("drone"), load_domain("cleanup")
+    assert Realiser(drone).aerial and not Realiser(cleanup).aerial
+    for dom, f in ((drone, "F(blue_room & F green_room)"), (cleanup, "F(blue_room & F green_room)")):
+        _, outs = _outputs(dom, f, seeds=range(8), n=20)
+        flies = [p.text for p in outs if {"fly", "flying"} & set(p.text.split())]
+        assert bool(flies) == (dom is drone), flies[:3]

@@ -72,6 +72,11 @@ def terse(text: str, rng: random.Random) -> str:
     return drop_punctuation(" ".join(w for w in text.split() if w not in lx.ARTICLES), rng)
 
 
+def contract(text: str, rng: random.Random) -> str:
+    """"do not" as typed ("don't") or as the datasets tokenise it ("do n't")."""
+    return re.sub(r"\bdo not\b", lambda m: rng.choice(("don't", "do n't")), text)
+
+
 def drop_punctuation(text: str, rng: random.Random) -> str:
     return " ".join(w for w in text.split() if w not in {",", ";", ".", "?", "!"})
 

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 from ...domain import Domain
 from ...ltl import parse_infix
 from ...ltl.ast import Formula, rename_atoms
+from .. import lexicon as lx
 from ..backtranslate import BackTranslator
 from ..frames import match_frame
 from ..phrasebook import PHRASEBOOK
@@ -45,11 +46,13 @@ class RulesConfig:
     polite: float = 0.15
     narrative: float = 0.1
     terse: float = 0.08
+    contraction: float = 0.3    # "do not" → "don't" / "do n't"
+    ending: float = 0.04        # "… and stop" after a command that ends at a goal
     #: attempts per requested paraphrase before giving up on distinct ones
     attempts_per_output: int = 12
 
     def __post_init__(self) -> None:
-        for name in ("noise", "synonym_rate", "polite", "narrative", "terse"):
+        for name in ("noise", "synonym_rate", "polite", "narrative", "terse", "contraction", "ending"):
             v = getattr(self, name)
             if not 0.0 <= v <= 1.0:
                 raise ValueError(f"RulesConfig.{name} must be in [0, 1], got {v}")
@@ -117,6 +120,10 @@ class RulesParaphraser:
     def one(self, source: str, f: Formula, rng: random.Random) -> Paraphrase:
         text, label = self.content(source, f, rng)
         text = self.register(nz.tidy(text), rng)
+        if rng.random() < self.config.contraction:
+            text = nz.contract(text, rng)
+        if rng.random() < self.config.ending and (frame := match_frame(label)) and frame.kind in lx.ENDS_AT_GOAL:
+            text = f"{text.rstrip(' .?')} {rng.choice(lx.ENDINGS)}"
         if rng.random() < self.config.noise:
             text = nz.add_noise(text, rng, self.protected)
         if rng.random() < 0.3:
