@@ -150,10 +150,13 @@ class TranslatorConfig:
     # The lean path's arithmetic.  bfloat16: oneDNN matmuls on packed weights, 2-5x faster than
     # float32 on CPUs with AMX/AVX512-BF16; alone it turned 0-4 top answers per Table I model
     # (of 144-1,262), all near ties.  auto: there, bfloat16 with the near ties (the best two formulas
-    # within recheck_margin nats) decoded again in float32 at beams > 1; float32 elsewhere.
+    # within recheck_margin nats) decoded again in float32 at beams > 1.  float16: float16 Linear
+    # weights (fbgemm), float32 arithmetic, 1.6x faster on an AVX2-only CPU, top answers as float32's;
+    # auto picks it where there is no fast bfloat16 (float32 without fbgemm).
     precision: str = field(default="auto", metadata=meta(
         "Lean decoding arithmetic: auto (bfloat16 where the CPU has fast bfloat16, near ties rechecked "
-        "in float32; else float32), float32, bfloat16", choices=["auto", "float32", "bfloat16"], read_only=True))
+        "in float32; else float16 weights), float32, bfloat16, float16 (weights only, float32 arithmetic)",
+        choices=["auto", "float32", "bfloat16", "float16"], read_only=True))
     # bfloat16 moved candidate scores by at most 0.27 nats on golden-dev (p99 0.1); 3-8% of commands
     # are this close and take the float32 answer
     recheck_margin: float = field(default=0.5, metadata=meta(

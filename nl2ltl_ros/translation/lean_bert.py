@@ -24,11 +24,11 @@ head, (B, heads, t, d), so a step does not re-split them.  The decoder's
 self-attention keys/values grow by one row per step (causality comes free: only
 the past is cached).  ``test_lean_bert`` checks tokens and scores against ``generate``.
 
-Precision: float32, or bfloat16 (see :func:`resolve_dtype`).  In bfloat16 every
-Linear runs as a oneDNN matmul on weights packed once at load
-(``_reorder_linear_weight``), with the GELU fused in: on a CPU with AMX this is
-2-5x faster than float32 at every batch size, where ``F.linear`` in bfloat16
-repacks the weights on each call and gains little for a few rows.
+Precision (:func:`resolve_dtype`): float32; bfloat16, every Linear a oneDNN matmul on weights packed
+once at load (``_reorder_linear_weight``) with the GELU fused in, 2-5x faster than float32 with AMX
+(``F.linear`` in bfloat16 repacks the weights per call); float16, only the Linear weights halved
+(fbgemm's packed fp16 GEMM), float32 arithmetic: a step of a few rows is memory-bound on AVX2 (15 MB
+of float32 decoder weights); half the bytes: a beam-5 command 103 -> 63 ms CPU, same top answers.
 """
 
 from __future__ import annotations
@@ -40,7 +40,7 @@ from typing import Optional
 import torch
 import torch.nn.functional as F
 
-PRECISIONS = ("auto", "float32", "bfloat16")
+PRECISIONS = ("auto", "float32", "bfloat16", "float16")
 
 
 @functools.lru_cache(maxsize=1)
@@ -51,6 +51,15 @@ def _onednn_bf16() -> bool:
         y = torch.ops.mkldnn._linear_pointwise(torch.ones(2, 4, dtype=torch.bfloat16),
                                                torch.ops.mkldnn._reorder_linear_weight(w, None), None, "none", [], "")
         return bool(torch.backends.mkldnn.is_available()) and float(y[0, 0]) == 4.0
+    except (AttributeError, RuntimeError):
+        return False
+
+
+@functools.lru_cache(maxsize=1)
+def fbgemm_fp16() -> bool:  # fbgemm's float16-weight linear works here (x86 torch builds)
+    try:
+        packed = torch.ops.quantized.linear_prepack_fp16(torch.ones(4, 4), torch.zeros(4))
+        return float(torch.ops.quantized.linear_dynamic_fp16(torch.ones(2, 4), packed)[0, 0]) == 4.0
     except (AttributeError, RuntimeError):
         return False
 
@@ -67,23 +76,29 @@ def cpu_has_fast_bf16() -> bool:
 
 def resolve_dtype(precision: str) -> torch.dtype:
     """``auto``: bfloat16 where :func:`cpu_has_fast_bf16` (measured on drone golden-dev: 2 of 1,262
-    top answers differ from float32, both near ties below the clarify threshold), else float32."""
+    top answers differ from float32, both near ties below the clarify threshold), else float16 weights
+    where :func:`fbgemm_fp16` (float32 arithmetic; top answers as float32's), else float32."""
     if precision not in PRECISIONS:
         raise ValueError(f"precision must be one of {PRECISIONS}, got {precision!r}")
     if precision == "auto":
-        return torch.bfloat16 if cpu_has_fast_bf16() else torch.float32
-    return torch.bfloat16 if precision == "bfloat16" else torch.float32
+        return torch.bfloat16 if cpu_has_fast_bf16() else torch.float16 if fbgemm_fp16() else torch.float32
+    if precision == "float16" and not fbgemm_fp16():  # x86 torch builds have it
+        raise ValueError("precision float16 needs fbgemm")
+    return {"bfloat16": torch.bfloat16, "float16": torch.float16}.get(precision, torch.float32)
 
 
 class _Dense:
-    """``x W^T + b`` (then GELU if ``gelu``) of one or several Linear layers applied to the same input."""
+    """``x W^T + b`` (then GELU if ``gelu``) of one or several Linear layers applied to the same input
+    (float16: fbgemm-packed float16 weights; float32 inputs, sums, bias and output)."""
 
     def __init__(self, modules, dtype: torch.dtype, gelu: bool = False):
-        self.w = torch.cat([m.weight for m in modules]).detach().to(dtype)
-        self.b = torch.cat([m.bias for m in modules]).detach().to(dtype)
+        act = _act(dtype)
+        self.w, self.b = (torch.cat([getattr(m, p) for m in modules]).detach().to(act) for p in ("weight", "bias"))
         self.gelu = gelu
-        self.packed = self.emulated = None
-        if dtype == torch.bfloat16 and _onednn_bf16():
+        self.packed = self.emulated = self.fp16 = None
+        if dtype == torch.float16:
+            self.fp16 = torch.ops.quantized.linear_prepack_fp16(self.w, self.b)
+        elif dtype == torch.bfloat16 and _onednn_bf16():
             self.packed = torch.ops.mkldnn._reorder_linear_weight(self.w, None)
         elif dtype == torch.bfloat16:
             # No oneDNN bfloat16 here: compute as oneDNN would (bfloat16 inputs and weights,
@@ -92,6 +107,9 @@ class _Dense:
             self.emulated = (self.w.float(), self.b.float())
 
     def __call__(self, x: torch.Tensor) -> torch.Tensor:
+        if self.fp16 is not None:
+            y = torch.ops.quantized.linear_dynamic_fp16(x, self.fp16)
+            return F.gelu(y) if self.gelu else y
         if self.packed is not None:
             return torch.ops.mkldnn._linear_pointwise(x, self.packed, self.b, "gelu" if self.gelu else "none", [],
                                                       "none" if self.gelu else "")
@@ -102,8 +120,12 @@ class _Dense:
         return F.gelu(y) if self.gelu else y
 
 
+def _act(dtype: torch.dtype) -> torch.dtype:  # float16 halves only the Linear weights
+    return torch.float32 if dtype == torch.float16 else dtype
+
+
 def _ln(m, dtype) -> tuple:
-    return (m.weight.detach().to(dtype), m.bias.detach().to(dtype), m.eps)
+    return (m.weight.detach().to(_act(dtype)), m.bias.detach().to(_act(dtype)), m.eps)
 
 
 class _Layer:
@@ -142,6 +164,7 @@ def _merge(t: torch.Tensor) -> torch.Tensor:
 
 def _emb(emb, dtype) -> tuple:
     """(word, position, token-type row 0, LayerNorm) of a BertEmbeddings module."""
+    dtype = _act(dtype)
     return (emb.word_embeddings.weight.detach().to(dtype), emb.position_embeddings.weight.detach().to(dtype),
             emb.token_type_embeddings.weight[0].detach().to(dtype), _ln(emb.LayerNorm, dtype))
 
@@ -157,7 +180,7 @@ class LeanBert2Bert:
 
     def __init__(self, model, dtype: torch.dtype = torch.float32):
         enc, dec = model.encoder, model.decoder
-        self.dtype = dtype
+        self.dtype = dtype  # float16: the Linear weights only (see _Dense); activations stay float32
         self._enc_emb, self._dec_emb = _emb(enc.embeddings, dtype), _emb(dec.bert.embeddings, dtype)
         self._enc = [_Layer(l, enc.config.num_attention_heads, False, dtype) for l in enc.encoder.layer]
         self._dec = [_Layer(l, dec.config.num_attention_heads, True, dtype) for l in dec.bert.encoder.layer]

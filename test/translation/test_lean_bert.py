@@ -115,13 +115,30 @@ def test_bfloat16_computes_the_float32_model(random_bert2bert):
     assert max(_probability_gap(ref, broken, tok, codec, t) for t in COMMANDS) > 0.3
 
 
+def test_float16_weights_compute_the_float32_model(random_bert2bert):
+    """float16 weights, float32 arithmetic: 0.0043 at most on this model (bfloat16 0.039; no GELU 0.88)."""
+    import torch
+
+    model, tok, codec, _ = random_bert2bert
+    ref, half = LeanBert2Bert(model), LeanBert2Bert(model, torch.float16)
+    assert half.dtype == torch.float16 and half._dec[0].ff1.fp16 is not None
+    assert half._enc_emb[0].dtype == half._dec[0].ln1[0].dtype == torch.float32  # only Linear weights are halved
+    for text in COMMANDS:
+        assert _probability_gap(ref, half, tok, codec, text) < 0.01, text
+    broken = LeanBert2Bert(model, torch.float16)
+    broken._dec[0].ff1.gelu = False  # the check can see a wrong layer
+    assert max(_probability_gap(ref, broken, tok, codec, t) for t in COMMANDS) > 0.3
+
+
 def test_precision_setting():
     import torch
 
-    from nl2ltl_ros.translation.lean_bert import cpu_has_fast_bf16, resolve_dtype
+    from nl2ltl_ros.translation.lean_bert import cpu_has_fast_bf16, fbgemm_fp16, resolve_dtype
 
     assert resolve_dtype("float32") == torch.float32 and resolve_dtype("bfloat16") == torch.bfloat16
-    assert resolve_dtype("auto") == (torch.bfloat16 if cpu_has_fast_bf16() else torch.float32)
+    assert resolve_dtype("float16") == torch.float16  # torch's x86 wheels ship fbgemm
+    want = torch.bfloat16 if cpu_has_fast_bf16() else torch.float16 if fbgemm_fp16() else torch.float32
+    assert resolve_dtype("auto") == want
     with pytest.raises(ValueError, match="precision"):
         resolve_dtype("fp16")
     with pytest.raises(ValueError, match="precision"):
@@ -132,20 +149,31 @@ def test_translator_reports_its_precision(tiny_embedded):
     out, _ = tiny_embedded
     assert Translator.load(out, TranslatorConfig(precision="bfloat16", beam_size=1, top_k=1)).precision == "bfloat16"
     assert Translator.load(out, TranslatorConfig(precision="float32", beam_size=1, top_k=1)).precision == "float32"
+    assert Translator.load(out, TranslatorConfig(precision="float16", beam_size=1, top_k=1)).precision == "float16"
     slow = Translator.load(out, TranslatorConfig(precision="bfloat16", lean_decoding=False, beam_size=1, top_k=1))
     assert slow.precision == "float32"  # generate runs the float32 model
+
+
+def test_float16_translator_gives_the_float32_answers(tiny_embedded):
+    out, _ = tiny_embedded
+    cfg = dict(beam_size=5, top_k=5, confidence_threshold=0.0)
+    ref = Translator.load(out, TranslatorConfig(**cfg, precision="float32"))
+    half = Translator.load(out, TranslatorConfig(**cfg, precision="float16"))
+    for a, b in zip(half.translate_batch(COMMANDS), [ref.translate(t) for t in COMMANDS]):
+        assert (a.status, a.raw, [c.text for c in a.candidates]) == (b.status, b.raw, [c.text for c in b.candidates])
+        assert a.confidence == pytest.approx(b.confidence, abs=1e-3)
 
 
 def test_auto_precision_takes_float32_answers_for_near_ties(tiny_embedded):
     """auto: the bfloat16 answer, except where its two best formulas are within recheck_margin nats:
     then the float32 answer (the command is decoded again in float32)."""
-    from nl2ltl_ros.translation.lean_bert import cpu_has_fast_bf16
+    from nl2ltl_ros.translation.lean_bert import cpu_has_fast_bf16, fbgemm_fp16
 
     out, _ = tiny_embedded
     cfg = dict(beam_size=4, top_k=4, confidence_threshold=0.0)
-    if not cpu_has_fast_bf16():
+    if not cpu_has_fast_bf16():  # float16 weights (float32 where no fbgemm), no recheck
         auto = Translator.load(out, TranslatorConfig(**cfg))
-        assert auto.precision == "float32" and auto._recheck is None
+        assert auto.precision == ("float16" if fbgemm_fp16() else "float32") and auto._recheck is None
         return
     texts = COMMANDS + ["go to the red room", "the orange room then landmark 2", "avoid the green room"]
     ref = Translator.load(out, TranslatorConfig(**cfg, precision="float32"))
