@@ -27,7 +27,7 @@ Targets that are not boxes are skipped (still valid).
 from __future__ import annotations
 
 from functools import lru_cache
-from itertools import permutations, product
+from itertools import permutations
 from typing import Optional
 
 import numpy as np
@@ -36,6 +36,7 @@ from ..ltl.ast import Atom, Binary, Formula, Unary
 from ..ltl.grammar import Op
 from .legs import _lasso_cost, _legs_cost, _motion_time, _sweep_cost
 from .precheck import conjuncts, is_propositional
+from .windows import window_bound
 from .world import World
 
 
@@ -223,8 +224,6 @@ def _order_bound(start: tuple, ivs: tuple, tau: float, hover: bool, cheap: float
     """Bound for one visiting order: the largest of the per-axis legs bound ``cheap``, the coupled
     bound and the window bound (:func:`~.windows.window_bound`).  ``enough``: the caller takes the
     least over orders, so once a bound reaches this the others are not computed."""
-    from .windows import window_bound
-
     bound = max(cheap, _coupled_bound(start, ivs, tau, hover))
     if bound >= enough:
         return bound

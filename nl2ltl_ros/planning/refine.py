@@ -52,8 +52,10 @@ import numpy as np
 
 from ..ltl.ast import Formula, Unary, subformulas
 from ..ltl.grammar import Op
+from .bounds import _box, _targets
 from .cells import cells_holding
 from .config import PlannerConfig
+from .precheck import conjuncts
 from .results import PlanResult
 from .world import BOUNDARY_TOL, World
 
@@ -105,24 +107,21 @@ def coarse_configs(cfg: PlannerConfig, formula: Formula, world: World) -> list:
     elif not world.obstacles and cfg.coarser_first and cfg.loop != "free" and _may_hover(formula, world) \
             and not _avoids_always(formula):
         coarser = coarse_config(cfg.replace(coarse_factor=2 * cfg.coarse_factor), formula)
-        if coarser is not None and _longest_chain(formula) < coarser.horizon - 1:  # hover only: a free loop's period and phase in such long steps
-            out.insert(0, (coarser.replace(loop="hover"), False))  # are too coarse to repair
+        if coarser is not None and _longest_chain(formula) < coarser.horizon - 1:
+            # hover only: a free loop's period and phase in steps this long are too coarse to repair
+            out.insert(0, (coarser.replace(loop="hover"), False))
     return out
 
 
 def _longest_chain(formula: Formula) -> int:
     """The most visits some conjunct orders (``F (a & F (b & …))``, responses): a plan of ``n``
     steps has ``n − 1`` knots after the start, too few to accelerate between that many visits."""
-    from .bounds import _targets
-
     return max((len(c) for c in _targets(formula)[0]), default=0)
 
 
 def _avoids_always(formula: Formula) -> bool:
     """Whether a conjunct is ``G ¬χ``: a region avoided all along acts like an obstacle, and steps
     of 4 s pass it with detours the fine passes cannot straighten (as with walls, see above)."""
-    from .precheck import conjuncts
-
     return any(isinstance(c, Unary) and c.op is Op.GLOBALLY and isinstance(c.operand, Unary)
                and c.operand.op is Op.NOT for c in conjuncts(formula))
 
@@ -130,8 +129,6 @@ def _avoids_always(formula: Formula) -> bool:
 def _may_hover(formula: Formula, world: World) -> bool:
     """False when no plan can end hovering: the boxes of the targets its loop must visit again and
     again (``G F`` operands, response cycles; :func:`~.bounds._targets`) have no common point."""
-    from .bounds import _box, _targets
-
     boxes = [_box(t, world) for t in _targets(formula)[1]]
     if len(boxes) < 2 or any(b is None for b in boxes):
         return True

@@ -157,19 +157,12 @@ class Translator:
             cands.update((i, self._candidates(beams[i])) for i in close)
             self.rechecked += len(close)
         for i in repeats:
-            j = first[inputs[i]]
-            if j != i:
-                spent[i] = spent[j]
-                if j in failed:
-                    failed[i] = failed[j]
-                else:
-                    cands[i] = cands[j]
-        for i in repeats:
-            if i in failed:
+            j = first[inputs[i]]  # the command decoded for this text: itself or its first occurrence
+            if j in failed:
                 results[i] = TranslationResult(TranslationStatus.ERROR, cleaned[i][0], self.name,
-                                               error=f"decoding failed: {failed[i]}")
+                                               error=f"decoding failed: {failed[j]}")
             else:
-                results[i] = self._result(cleaned[i][0], cands[i], spent[i])
+                results[i] = self._result(cleaned[i][0], cands[j], spent[j])
         return results  # type: ignore[return-value]
 
     def _decode_chunks(self, todo: list[int], inputs: dict, size: int, lean, beams: dict, spent: dict) -> dict:
