@@ -92,7 +92,10 @@ def _bringup_processes(translator_params, planner_params, model_dir, ns, ros_arg
     if code is not None:
         return code
     clean = (0, -signal.SIGINT, -signal.SIGTERM)
-    return 0 if all(c in clean for c in exits) else 1
+    unclean = [(c.name, e) for c, e in zip([c for c in sup.children if c.proc is not None], exits) if e not in clean]
+    for name, e in unclean:  # say which child made the bringup fail, and how
+        print(f"{name} exited with code {e} on shutdown", file=sys.stderr, flush=True)
+    return 1 if unclean else 0
 
 
 def send(text: str, *, ident: Optional[str], timeout: float, plan: bool, namespace: Optional[str],
