@@ -153,3 +153,57 @@ def head_noun(noun_phrase: str) -> str:
     """Last word of a referring expression, the noun that picks in/on and enter."""
     words = noun_phrase.split()
     return words[-1] if words else ""
+
+
+# --- set complements and room partitions (see complements.py) -----------------------------
+#: colour adjectives: a room named "the <colour> room" may be called by the colour alone
+COLOURS = frozenset({"red", "blue", "green", "yellow", "orange", "purple", "pink", "white", "black",
+                     "brown", "grey", "gray", "violet", "cyan", "magenta"})
+COLOUR_NOUNS = ("colour", "color")
+COLOURED = ("coloured", "colored")
+#: "any non {x} {noun}" said by the values it keeps ({rest_and}, {rest_or}) or by excepting {x}
+COMPLEMENT_NPS = (
+    "the {rest_and} {noun}", "only the {rest_and} {noun}", "{rest_and} {noun}", "only {rest_and} {noun}",
+    "any {rest_or} {one}", "all {noun} that are {rest_or}", "every {one} that is {rest_or}",
+    "{noun} that are {rest_or}", "all the {rest_and} {noun}",
+    "{noun} of any {colour} but {x}", "{noun} of any {colour} other than {x}", "{noun} of any {colour} except {x}",
+    "all the {noun} but the {x} ones", "all {noun} except {x} ones", "everything except the {x} {noun}",
+    "all {noun} apart from the {x} ones", "all {noun} save the {x} ones", "all but {x} {noun}",
+    "all {noun} that are not {x} in {colour}", "any {one} that is not {x}", "any {one} that isn't {x}",
+    "all non {x} {noun}", "every {one} except the {x} ones", "anything that is not {x}",
+    "all {noun} other than {x} {noun}", "every {one} whose {colour} is not {x}", "the non {x} {noun}",
+    "all {noun} except those that are {x}", "any {one} unless it is {x}",
+)
+#: "any {noun}" of an attribute with values: every value, or no value singled out
+UNIVERSE_NPS = (
+    "all the {coloured} {noun}", "any {coloured} {one}", "every {coloured} {one}", "all {coloured} {noun}",
+    "{noun} of any {colour}", "{noun} of every {colour}", "{noun} of all {colour}s",
+    "any {one} , whatever its {colour}", "the {all_and} {noun}", "all {all_and} {noun}",
+    "{coloured} {noun}", "every {one} regardless of {colour}", "all {noun} no matter the {colour}",
+)
+#: a sentence said of every {noun}, with {x} excepted after it ({s} the sentence) ...
+EXCEPTION_CLAUSES = (
+    ", but leave the {x} ones", ", except the {x} ones", ", but not the {x} ones", ", ignoring the {x} ones",
+    ", and ignore the {x} {noun}", ", skipping the {x} ones", ", apart from the {x} ones",
+    ", but leave any {x} {one} alone", ", except for {x} {noun}", ", unless they are {x}",
+    ", as long as they are not {x}", ", but not if they are {x}", ". leave the {x} ones", ". ignore any {x} {one}",
+    ", but skip the {x} {noun}", ", other than the {x} ones", "but leave the {x} {noun} where they are",
+    ". do not touch the {x} ones",
+)
+#: ... or before it
+EXCEPTION_OPENERS = (
+    "ignore the {x} {noun} and {s}", "leave the {x} ones and {s}", "skipping the {x} {noun} , {s}",
+    "except for the {x} ones , {s}", "ignoring any {x} {one} , {s}", "do not touch the {x} {noun} ; {s}",
+    "leaving the {x} ones alone , {s}",
+)
+#: words that carry an exception's logic: never typo'd in domains that say them
+EXCEPTION_WORDS = frozenset({"ignore", "ignoring", "skip", "skipping", "unless", "other", "apart", "save",
+                             "except", "ones", "not", "isn't", "only", "but", "alone"})
+#: a room of a partition other than b ({b} its referring expression, {c} its colour, {room} its noun)
+NOT_ROOM = ("any {room} except {b}", "any {room} other than {b}", "a {room} other than {b}", "any {room} but {b}",
+            "any other {room} than {b}", "the {room}s other than {b}")
+NOT_ROOM_ADJ = ("the {room} that is not {c}", "the non {c} {room}", "a {room} that is not {c}",
+                "the {room} that isn't {c}", "any {room} that is not {c}", "a non {c} {room}",
+                "the {room} which is not {c}")
+#: generic words for the object an AP's action moves ("push the chair …" → "push the object …")
+GENERIC_OBJECTS = ("the object", "the item", "the thing")

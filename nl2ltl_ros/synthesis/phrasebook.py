@@ -108,6 +108,31 @@ PHRASEBOOK: dict[str, tuple[str, ...]] = {
         "{go:a} but do not {enter:b} at any point",
         "do not {enter:b} , just {go:a}",
     ),
+    # F a & G !b where the rooms are the whole space (complements.room_partition): keeping out
+    # of b is moving through the other rooms; used there only (rules paraphraser), so a domain
+    # of mixed places (drone) says none of these.  The other rooms are never named without
+    # "not b": "go to c via a or b" is F((a | b) & F c)
+    "visit_avoid_rooms": (
+        "go through {not:b} to {a}",
+        "{go:a} through {not:b}",
+        "{go:a} via {not:b}",
+        "pass through {not:b} to reach {a}",
+        "enter {not:b} and then proceed to {a}",
+        "move to {not:b} and then {go:a}",
+        "{go:a} by way of {not:b}",
+        "go through {not:b} and into {a}",
+        "{go:a} , passing only through {not:b}",
+        "{go:a} via {rest:a,b} but not {b}",
+        "{go:a} through {rest:a,b} , not {b}",
+        "go through {rest:a,b} but not {b} to {a}",
+        "{avoiding:b} , {go:a}",
+        "{avoiding:b} {go:a}",
+        "while {avoiding:b} , {go:a}",
+        "{avoid:b} to {go:a}",
+        "{avoid:b} to get to {a}",
+        "{avoid:b} on your way to {a}",
+        "{avoid:b} while you {go:a}",
+    ),
     "visit_within": (
         "{go:a} , and always {stay:b}",
         "{stay:b} and {go:a}",

@@ -20,6 +20,9 @@ frame roles it applies to::
     {leave:a} {leaving:a}       go out of a, after a negation ("do not navigate away from a")
     {others:a}     the places that partition the space with a, a storey ("the first and third
                    floors" for the second): only for roles that ``fillable`` accepts
+    {not:b}        a room of the partition other than b ("the room that is not green"), and
+    {rest:a,b}     the partition's rooms other than a and b ("the yellow or red room"): only in a
+                   domain whose places are all rooms (complements.room_partition)
     {then}         sequencing connective           ("and then")
     {np_or:a,b} {go_or:a,b} {going_or:a,b}   disjunction, "the blue or red room"
     {chain}        a sequence of any length over roles a0, a1, …
@@ -36,6 +39,7 @@ import re
 from typing import Mapping, Protocol, Sequence, TypeVar
 
 from ..domain import Domain
+from . import complements as cx
 from . import lexicon as lx
 
 T = TypeVar("T")
@@ -95,6 +99,10 @@ class Realiser:
         self.domain, self.choose = domain, chooser or FirstChoice()
         words = set(re.findall(r"\w+", f"{domain.name} {domain.description}".lower()))
         self.aerial = bool(words & lx.AERIAL_WORDS)
+        self.complements = cx.complement_classes(domain)
+        self.universes = cx.universe_values(domain)
+        self.rooms = cx.room_partition(domain)
+        self.name_values = True  # "the red , blue , yellow and green cubes" for "any cubes"
 
     def _ground(self, verbs: Sequence[T]) -> Sequence[T]:
         """``verbs`` without the flying ones unless the robot flies."""
@@ -106,7 +114,16 @@ class Realiser:
     # --- words for one AP ---------------------------------------------------
     def np(self, name: str) -> str:
         ap = self.domain.ap(name)
-        return self.choose.pick(prefer_first(ap.descriptions, 0.5)) if ap.descriptions else ap.phrase
+        # set complements: "not red" said by the other colours or by excepting red (FirstChoice
+        # picks False: back-translation keeps the domain's own words)
+        if name in self.complements and self.choose.pick((False, True)):
+            return cx.say_complement(self.complements[name], self.choose)
+        if name in self.universes and self.choose.pick((False, False, True)):
+            return cx.say_universe(*self.universes[name], self.choose, self.name_values)
+        options = ap.descriptions
+        if name in self.rooms and (adj := cx.room_adjective(self.domain, name)):
+            options = options + (adj,)  # rooms that are the whole space: "go to blue"
+        return self.choose.pick(prefer_first(options, 0.5)) if options else ap.phrase
 
     def _actions(self, name: str) -> tuple[str, ...]:
         return self.domain.ap(name).actions
@@ -130,14 +147,22 @@ class Realiser:
     def go(self, name: str) -> str:
         actions = self._actions(name)
         if actions:
-            return self.choose.pick(actions)
+            return self._generic_object(self.choose.pick(actions))
         np = self.np(name)
         return f"{self._move(np)[0]} {np}"
+
+    def _generic_object(self, action: str) -> str:
+        """"push the chair into …", or as people who were not told its name say it, "push the
+        object into …" (one-word verbs only; FirstChoice keeps the action)."""
+        verb, sep, rest = action.partition(" the ")
+        if not sep or " " in verb or not self.choose.pick((False, True)):
+            return action
+        return f"{verb} {self.choose.pick(lx.GENERIC_OBJECTS)} {rest.partition(' ')[2]}"
 
     def going(self, name: str) -> str:
         actions = self._actions(name)
         if actions:
-            return lx.gerund(self.choose.pick(actions))
+            return lx.gerund(self._generic_object(self.choose.pick(actions)))
         np = self.np(name)
         return f"{self._move(np)[1]} {np}"
 
@@ -169,6 +194,10 @@ class Realiser:
             return f"{self.choose.pick(self._ground(lx.LEAVE))[kind == 'leaving']} {np}"
         if kind == "others":
             return self._others(names[0])
+        if kind == "not":
+            return cx.say_not_room(np, cx.room_adjective(self.domain, names[0]), self.choose)
+        if kind == "rest":
+            return self._rest(names)
         if kind == "then":
             return self.choose.pick(lx.THEN)
         if kind in ("np_or", "go_or", "going_or"):
@@ -186,6 +215,12 @@ class Realiser:
             return phrase
         verb = self._move(first)[kind == "going_or"]
         return f"{verb} {'either ' if self.choose.pick((False, True)) else ''}{phrase}"
+
+    def _rest(self, names: Sequence[str]) -> str:
+        rest = [r for r in self.rooms if r not in names]
+        if len(rest) == 2:
+            return self._disjunction("np_or", rest)
+        return cx.word_list([self.np(r) for r in rest], "or", self.choose)
 
     def level_mates(self, name: str) -> list[str]:
         """The other storeys of ``name``'s building (the APs sharing its storey tag), or []."""
@@ -216,6 +251,9 @@ class Realiser:
         for m in SLOT.finditer(template):
             if m.group(1) == "others" and not all(
                     r in roles and self.level_mates(roles[r]) for r in (m.group(2) or "").split(",")):
+                return False
+            if m.group(1) in ("not", "rest") and not all(
+                    r in roles and roles[r] in self.rooms for r in (m.group(2) or "").split(",")):
                 return False
         return True
 

@@ -27,12 +27,13 @@ from dataclasses import dataclass
 from ...domain import Domain
 from ...ltl import parse_infix
 from ...ltl.ast import Formula, rename_atoms
+from .. import complements as cx
 from .. import lexicon as lx
 from ..backtranslate import BackTranslator
 from ..frames import match_frame
 from ..phrasebook import PHRASEBOOK
 from ..realise import RandomChoice, Realiser
-from ..templates import template_sentence
+from ..templates import structure_assignment, template_sentence
 from . import noise as nz
 from .base import Paraphrase
 
@@ -48,11 +49,12 @@ class RulesConfig:
     terse: float = 0.08
     contraction: float = 0.3    # "do not" → "don't" / "do n't"
     ending: float = 0.04        # "… and stop" after a command that ends at a goal
+    exception: float = 0.3      # "all the cubes , but leave the red ones" for "any non red cubes"
     #: attempts per requested paraphrase before giving up on distinct ones
     attempts_per_output: int = 12
 
     def __post_init__(self) -> None:
-        for name in ("noise", "synonym_rate", "polite", "narrative", "terse", "contraction", "ending"):
+        for name in ("noise", "synonym_rate", "polite", "narrative", "terse", "contraction", "ending", "exception"):
             v = getattr(self, name)
             if not 0.0 <= v <= 1.0:
                 raise ValueError(f"RulesConfig.{name} must be in [0, 1], got {v}")
@@ -67,6 +69,9 @@ class RulesParaphraser:
         self.domain, self.config = domain, config
         texts = [d for ap in domain.aps for d in ap.descriptions + ap.actions] + [ap.phrase for ap in domain.aps]
         self.protected = nz.protected_words(texts)
+        self.complements, self.rooms = cx.complement_classes(domain), cx.room_partition(domain)
+        if self.complements or self.rooms:  # their exceptions' words carry logic there
+            self.protected = self.protected | lx.EXCEPTION_WORDS
 
     # --- layers -------------------------------------------------------------
     def content(self, source: str, f: Formula, rng: random.Random) -> tuple[str, Formula]:
@@ -92,11 +97,27 @@ class RulesParaphraser:
             templates = [t for t in self.templates(frame.kind, roles) if realiser.fillable(t, roles)]
             return realiser.fill(rng.choice(templates), roles), label
         if kind == "template":
-            text = template_sentence(self.domain, f, choose) or source
+            text = self.excepting(f, choose) or template_sentence(self.domain, f, choose) or source
             return nz.substitute_synonyms(text, rng, self.config.synonym_rate), f
         if kind == "compositional":
             return BackTranslator(self.domain, choose)(f), f
         return nz.substitute_synonyms(source.lower(), rng, self.config.synonym_rate), f
+
+    def excepting(self, f: Formula, choose: RandomChoice) -> str | None:
+        """With probability ``exception``, a formula over "any non x <noun>" said as its template
+        over "any <noun>" with x excepted ("… and put them in the crate , but leave the red ones")."""
+        found = structure_assignment(self.domain, f) if self.complements else None
+        if not found or not found[0].english:
+            return None
+        structure, assignment = found
+        roles = [r for r, ap in assignment.items() if ap in self.complements and self.complements[ap].universe]
+        if len(roles) != 1 or choose.rng.random() >= self.config.exception:
+            return None
+        c = self.complements[assignment[roles[0]]]
+        realiser = Realiser(self.domain, choose)
+        realiser.name_values = False  # not "the red , blue and green cubes , but leave the red ones"
+        text = realiser.fill(choose.pick(structure.english), {**assignment, roles[0]: c.universe})
+        return cx.say_exception(c, text, choose)
 
     def templates(self, kind: str, roles: dict[str, str]) -> tuple[str, ...]:
         """The frame's phrasings; F(a & !b) also takes "always avoid b" / "never b" wordings
@@ -105,6 +126,8 @@ class RulesParaphraser:
             strict = parse_infix(f"F {roles['a']} & G !{roles['b']}")
             if strict not in self.domain.formula_set:
                 return PHRASEBOOK[kind] + PHRASEBOOK["visit_while_never"]
+        if kind == "visit_avoid_always" and roles["b"] in self.rooms and roles["a"] in self.rooms:
+            return PHRASEBOOK[kind] + PHRASEBOOK["visit_avoid_rooms"]
         return PHRASEBOOK[kind]
 
     def register(self, text: str, rng: random.Random) -> str:
