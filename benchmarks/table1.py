@@ -11,6 +11,11 @@ benchmarks/results/translator/table1.{json,md}; trained models are cached under
     python benchmarks/table1.py                       # synthetic + ablations, all domains
     python benchmarks/table1.py --stages golden --folds 3 --domains pick cleanup
     python benchmarks/table1.py --stages ours         # our own synthetic corpus (rules paraphraser)
+    python benchmarks/table1.py --stages golden-warm --out benchmarks/results/translator/table1_golden_warm
+
+``golden-warm`` is the golden regime for a user with a small labelled set: per fold, the ``ours``
+model (synthetic only, from --warm-from) is trained further (``train --init-from``, its defaults)
+on the other folds and scored on the held-out one; same grouped folds as ``golden``.
 
 ``ours`` trains on the corpus that ``nl2ltl-ros synthesize`` (rules paraphraser,
 10 paraphrases per sentence, seed 0) writes; it is cached under --models-dir.
@@ -26,7 +31,6 @@ import argparse
 import json
 import math
 import os
-import random
 import sys
 from pathlib import Path
 
@@ -36,11 +40,13 @@ sys.path.insert(0, str(REPO))
 
 from nl2ltl_ros.translation import TrainConfig, evaluate_model, train  # noqa: E402
 from nl2ltl_ros.translation.manifest import Manifest, file_sha256  # noqa: E402
+from table1_golden import golden_kfold  # noqa: E402
 
 DOMAINS = ("drone", "cleanup", "pick")
 # Paper Table I (BART-large), exact match %, drone / cleanup / pick.
 PAPER = {
     "golden-raw": (90.78, 97.84, 95.97), "golden-canonical": (90.56, 97.81, 95.70),
+    "golden-warm-raw": (90.78, 97.84, 95.97), "golden-warm-canonical": (90.56, 97.81, 95.70),
     "syn-aug-raw-trie": (69.39, 78.00, 81.45), "syn-aug-raw-trie-nonorm": (69.39, 78.00, 81.45),
     "syn-aug-canonical-trie": (68.99, 77.90, 78.23),
     "syn-aug-raw-none": (68.23, 76.26, 81.05), "syn-aug-canonical-none": (67.45, 72.06, 69.49),
@@ -52,6 +58,8 @@ PAPER.update({"ours-raw-trie": PAPER["syn-aug-raw-trie"], "ours-equal-raw-trie":
               "ours-raw-none": PAPER["syn-aug-raw-none"], "ours-canonical-none": PAPER["syn-aug-canonical-none"]})
 ROW_NAMES = {
     "golden-raw": "FT-Raw, golden k-fold", "golden-canonical": "FT-Canonical, golden k-fold",
+    "golden-warm-raw": "FT-Raw, our corpus model, then golden k-fold (warm start)",
+    "golden-warm-canonical": "FT-Canonical, our corpus model, then golden k-fold (warm start)",
     "ours-raw-trie": "FT-Raw, our synthetic corpus", "ours-canonical-trie": "FT-Canonical, our synthetic corpus",
     "ours-raw-none": "FT-Raw, our corpus, NoConstrainedDecoding",
     "ours-canonical-none": "FT-Canonical, our corpus, NoConstrainedDecoding",
@@ -90,12 +98,15 @@ _TRAIN_KEYS = ("max_steps", "epochs", "learning_rate", "validation_fraction", "m
                "average_weights")
 
 
-def trained(args, domain, corpus, labels, train_file, tag=None, max_steps=None):
+_WARM_KEYS = ("init_from", "warm_steps_scale", "warm_lr_scale")  # compared for warm starts only (older caches lack them)
+
+
+def trained(args, domain, corpus, labels, train_file, tag=None, max_steps=None, init_from=None):
     out = Path(args.models_dir) / f"{domain}-{tag or corpus}-{labels}"
     cfg = TrainConfig(domain=domain, train_file=train_file, out_dir=out, labels=labels,
                       max_steps=max_steps or args.max_steps, seed=args.seed, max_minutes=args.max_minutes,
-                      num_threads=args.threads)
-    want = {k: str(getattr(cfg, k)) for k in _TRAIN_KEYS}
+                      num_threads=args.threads, init_from=init_from)
+    want = {k: str(getattr(cfg, k)) for k in _TRAIN_KEYS + (_WARM_KEYS if init_from else ())}
     try:
         m = Manifest.read(out)
         c = m.training["config"]
@@ -113,19 +124,6 @@ def union_corpus(args, domain: str) -> Path:
         parts = [our_corpus(args, domain), args.datasets / domain / "syn-aug.jsonl"]
         out.write_text("".join(p.read_text().rstrip("\n") + "\n" for p in parts))
     return out
-
-
-def golden_folds(rows, k, seed):
-    """Folds of golden rows grouped by utterance (lowercased, whitespace-normalised)."""
-    groups: dict = {}
-    for r in rows:
-        groups.setdefault(" ".join(r["natural"].lower().split()), []).append(r)
-    keys = sorted(groups)
-    random.Random(seed).shuffle(keys)
-    folds = [[] for _ in range(k)]
-    for key in sorted(keys, key=lambda x: -len(groups[x])):  # largest groups first, to balance
-        min(folds, key=len).extend(groups[key])
-    return folds
 
 
 def _strict(x):
@@ -154,7 +152,8 @@ def save(results, path):
             continue
         paper = PAPER.get(key, ("–",) * 3)
         cells = [f"{100 * g['exact']:.1f} / {100 * g['semantic']:.1f}" if g else "–" for g in got]
-        train_on = "golden-dev k-fold" if key.startswith("golden") else key.split("-raw")[0].split("-canonical")[0]
+        train_on = "ours, then golden-dev k-fold" if key.startswith("golden-warm") else \
+            "golden-dev k-fold" if key.startswith("golden") else key.split("-raw")[0].split("-canonical")[0]
         train_on = {"ours": "ours (rules)", "ours-equal": "ours (rules)", "union": "ours + syn-aug"}.get(train_on, train_on)
         lines.append(f"| {name} | {train_on} | " + " | ".join(cells) + " | " + " | ".join(str(p) for p in paper) + " |")
     lines += ["", "Exact / Spot-semantic match % on golden-dev (paper: exact, full golden set, BART-large on GPU). "
@@ -205,7 +204,10 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--datasets", type=Path, default=REPO.parent / "shared" / "datasets")
     ap.add_argument("--domains", nargs="+", default=list(DOMAINS), choices=DOMAINS)
-    ap.add_argument("--stages", nargs="+", default=["synthetic", "ablations"], choices=["synthetic", "ablations", "golden", "ours", "ours-equal", "union"])
+    ap.add_argument("--stages", nargs="+", default=["synthetic", "ablations"], choices=["synthetic", "ablations", "golden", "golden-warm", "ours", "ours-equal", "union"])
+    ap.add_argument("--warm-from", type=Path, default=None,
+                    help="golden-warm: folder with the synthetic-only models DOMAIN-ours-LABELS to start from "
+                         "(default --models-dir; trained there by the ours stage's settings when missing)")
     ap.add_argument("--labels", nargs="+", default=["raw", "canonical"])
     ap.add_argument("--models-dir", type=Path, default=Path.home() / ".cache" / "nl2ltl_ros" / "table1")
     ap.add_argument("--out", type=Path, default=REPO / "benchmarks" / "results" / "translator" / "table1")
@@ -269,26 +271,16 @@ def main() -> int:
                 model, tinfo = trained(args, domain, "union", labels, union_corpus(args, domain))
                 record(f"union-{labels}-trie", domain, evaluate_model(model, dev, decoding="trie"), tinfo)
             if "golden" in args.stages:
-                rows = [json.loads(x) for x in dev.read_text().splitlines() if x.strip()]
-                folds = golden_folds(rows, args.folds, args.seed)
-                tmp = Path(args.models_dir) / "folds"
-                tmp.mkdir(parents=True, exist_ok=True)
-                hits = n = sem = 0
-                secs = steps = 0
-                for i, test in enumerate(folds):
-                    tr_file, te_file = tmp / f"{domain}-train-{i}.jsonl", tmp / f"{domain}-test-{i}.jsonl"
-                    tr_file.write_text("".join(json.dumps(r) + "\n" for j, f in enumerate(folds) if j != i for r in f))
-                    te_file.write_text("".join(json.dumps(r) + "\n" for r in test))
-                    model, tinfo = trained(args, domain, "golden", labels, tr_file, tag=f"golden{i}of{args.folds}")
-                    m = evaluate_model(model, te_file, decoding="trie")
-                    hits += m["exact"] * m["n"]
-                    sem += m["semantic"] * m["n"]
-                    n += m["n"]
-                    secs += tinfo.get("seconds") or 0
-                    steps += tinfo.get("steps") or 0
-                pooled = {"exact": hits / n, "semantic": sem / n, "top_k_accuracy": float("nan"), "n": n,
-                          "folds": args.folds, "ms_per_command": m["ms_per_command"]}
-                record(f"golden-{labels}", domain, pooled, {"seconds": secs, "steps": steps})
+                pooled, tinfo = golden_kfold(args, domain, labels, dev, "golden", trained)
+                record(f"golden-{labels}", domain, pooled, tinfo)
+            if "golden-warm" in args.stages:
+                start = Path(args.warm_from or args.models_dir) / f"{domain}-ours-{labels}"
+                if not (start / "nl2ltl_manifest.json").is_file():
+                    if args.warm_from:
+                        raise SystemExit(f"golden-warm: no model {start} (train it with --stages ours)")
+                    start, _ = trained(args, domain, "ours", labels, our_corpus(args, domain))
+                pooled, tinfo = golden_kfold(args, domain, labels, dev, "golden-warm", trained, init_from=start)
+                record(f"golden-warm-{labels}", domain, pooled, tinfo)
     return 0
 
 

@@ -7,6 +7,7 @@ import json
 import sys
 from pathlib import Path
 
+WARM_FIELDS = ("init_from", "warm_steps_scale", "warm_lr_scale")  # flags generated from TrainConfig's metadata
 HELP = "fine-tune a seq2seq translator (embedded MiniLM or any seq2seq model) on a JSON Lines corpus"
 
 
@@ -37,16 +38,27 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                         "the one drone run with it scored 76.0 against 82.7)")
     p.add_argument("--max-minutes", type=float, default=None, help="stop cleanly after this much training time")
     p.add_argument("--batch-size", type=int, default=32)
-    p.add_argument("--lr", type=float, default=None, help="learning rate (default 1.5e-4)")
+    p.add_argument("--lr", type=float, default=None, help="learning rate (default 1.5e-4; a warm start "
+                                                                 "trains at --warm-lr-scale times it)")
     p.add_argument("--decoder-layers", type=int, default=2, help="embedded model: decoder depth (1-6)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--threads", type=int, default=None, help="torch CPU threads (1 is best on a busy machine)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    from ..config_meta import add_arguments as add_config_arguments
+    from ..translation.config import TrainConfig  # no torch: it loads inside run
+
+    add_config_arguments(p.add_argument_group("warm start (TrainConfig)"), TrainConfig, WARM_FIELDS)
 
 
 def run(args: argparse.Namespace) -> int:
     from ..translation import TrainConfig, train
 
+    if args.lifted and args.init_from:
+        print("error: --init-from warm-starts a per-domain model, not --lifted", file=sys.stderr)
+        return 2
+    if args.init_from and args.base_model != "embedded":
+        print("error: give --init-from or --base-model, not both (a warm start keeps its model's base)", file=sys.stderr)
+        return 2
     if args.lifted:
         from .lifted_train import run_lifted
 
@@ -54,7 +66,14 @@ def run(args: argparse.Namespace) -> int:
     if not args.domain or not args.train:
         print("error: --domain and --train are required (or --lifted --domains D ...)", file=sys.stderr)
         return 2
-    cfg = TrainConfig(domain=args.domain, train_file=args.train, out_dir=args.out, base_model=args.base_model,
+    from ..config_meta import args_changes
+
+    try:
+        warm = {k: v for k, v in args_changes(args, TrainConfig).items() if k in WARM_FIELDS}
+    except ValueError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    cfg = TrainConfig(**warm, domain=args.domain, train_file=args.train, out_dir=args.out, base_model=args.base_model,
                       labels=args.labels, max_steps=args.max_steps, max_minutes=args.max_minutes,
                       batch_size=args.batch_size, decoder_layers=args.decoder_layers, seed=args.seed, num_threads=args.threads,
                       validation_fraction=args.validation_fraction, patience=args.patience, progress=not args.quiet,

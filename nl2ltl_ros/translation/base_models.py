@@ -148,3 +148,46 @@ def check_model_dir(p: Path) -> None:
         pickled = [x.name for x in p.glob("*.bin")] + [x.name for x in p.glob("*.pt")]
         why = f" (found {pickled[0]}; pickled weights are never loaded)" if pickled else ""
         raise ModelLoadError(f"{p} has no safetensors weights{why}")
+
+
+def load_warm_start(model_dir, domain: str, labels: str, words):
+    """(model, tokenizer, codec, manifest) of a model folder saved by ``train``, to train it further.
+
+    Its domain and label type must be the ones asked for, and (word codec) its label vocabulary must
+    hold every label word of the domain now: ValueError naming the difference.  A missing or broken
+    folder is a :class:`ModelLoadError`.
+    """
+    from .label_codec import codec_from_dict
+    from .manifest import Manifest
+
+    p = Path(model_dir)
+    check_model_dir(p)
+    manifest = Manifest.read(p)
+    if manifest.domain == "lifted":
+        raise ValueError(f"init_from {p} is a lifted model (train --lifted); a warm start needs a per-domain model")
+    if manifest.domain != domain:
+        raise ValueError(f"init_from {p} translates domain {manifest.domain!r}, not {domain!r}")
+    if manifest.labels != labels:
+        raise ValueError(f"init_from {p} writes {manifest.labels!r} labels, not {labels!r} (set --labels "
+                         f"{manifest.labels} or train from the base model)")
+    try:
+        from transformers import AutoModelForSeq2SeqLM, AutoTokenizer
+
+        with quiet_transformers():
+            tokenizer = AutoTokenizer.from_pretrained(p, trust_remote_code=False)
+            model = AutoModelForSeq2SeqLM.from_pretrained(p, use_safetensors=True, trust_remote_code=False)
+        codec = codec_from_dict(manifest.codec, tokenizer)
+    except Exception as e:  # noqa: BLE001 - one clear error for every broken folder
+        raise ModelLoadError(f"cannot load the warm-start model in {p}: {type(e).__name__}: {e}") from e
+    if manifest.codec.get("kind") == "word":
+        known = set(codec.words())
+        missing = [w for w in words if w not in known]
+        if missing:
+            raise ValueError(f"init_from {p}: its label vocabulary lacks {', '.join(missing[:5])}"
+                             f"{' ...' if len(missing) > 5 else ''} (the domain changed since it was trained); "
+                             "train from the base model instead")
+    if getattr(getattr(model, "encoder", None), "pooler", None) is not None and manifest.base_model == "embedded":
+        model.encoder.pooler = None  # reloading adds an unused, random BERT pooler; train saved none
+    _set_special_ids(model, codec.start_id, codec.eos_id, codec.pad_id)
+    model.train()
+    return model, tokenizer, codec, manifest

@@ -85,6 +85,17 @@ class TrainConfig:
     # other jobs, 1 is several times faster than 2 (OpenMP threads that wait
     # on each other at every barrier lose most of their time slices).
     num_threads: Optional[int] = None
+    # Warm start: go on training a model folder saved by ``train`` (its weights, tokenizer, label codec
+    # and input normalisation) instead of base_model, e.g. a synthetic-only model on a small labelled set.
+    init_from: Optional[Path] = field(default=None, metadata=meta(
+        "Warm start: a model folder saved by train to go on training (same domain and label type); "
+        "replaces --base-model, its label vocabulary and input normalisation are kept"))
+    # The model is already near a good solution: the automatic step ceiling and the learning rate are
+    # scaled by these (not an explicit max_steps/epochs).  See training.py for the measurement.
+    warm_steps_scale: float = field(default=0.5, metadata=meta(
+        "Warm start: the automatic step ceiling as a share of a fresh start's", 0.05, 1.0))
+    warm_lr_scale: float = field(default=0.5, metadata=meta(
+        "Warm start: the learning rate as a share of learning_rate", 0.01, 1.0))
 
     def validate(self) -> "TrainConfig":
         self.train_file, self.out_dir = Path(self.train_file), Path(self.out_dir)
@@ -105,6 +116,10 @@ class TrainConfig:
             raise ValueError("batch_size must be >= 1 and learning_rate > 0")
         if not 1 <= self.encoder_layers <= 6 or not 1 <= self.decoder_layers <= 6:
             raise ValueError("encoder_layers and decoder_layers must be between 1 and 6 (MiniLM-L6)")
+        if self.init_from is not None:
+            self.init_from = Path(self.init_from)
+        for problem in range_problems(self, ("warm_steps_scale", "warm_lr_scale")):
+            raise ValueError(problem)
         return self
 
 

@@ -23,6 +23,15 @@ def _pct(x) -> str:
     return "–" if x is None else f"{100 * float(x):.1f}%"
 
 
+def _warm_line(init) -> str:
+    """The model card's line on a warm start (``training.init_from``), empty for a fresh start."""
+    if not init:
+        return ""
+    d = init.get("data") or {}
+    return (f"- warm start from the model `{init.get('model')}` ({init.get('steps')} steps on `{d.get('file')}`, "
+            f"sha256 `{str(d.get('sha256', ''))[:16]}…`, {d.get('rows')} rows), trained further on the file above.\n")
+
+
 def write_model_card(out_dir: Path, manifest) -> Path:
     t, d, cal = manifest.training, manifest.data, manifest.calibration or {}
     v = t.get("validation") or {}
@@ -54,7 +63,7 @@ nl2ltl_ros package), after Pan, Chou & Berenson, ICRA 2023.
 - file `{d.get("file")}` (sha256 `{str(d.get("sha256", ""))[:16]}…`), {d.get("rows")} rows:
   {d.get("train_rows")} for training, {d.get("validation_rows")} held out (stratified by formula) for validation.
 - {t.get("steps")} optimizer steps ({t.get("status")}), best checkpoint at step {t.get("best_step")}.
-
+{_warm_line(t.get('init_from'))}
 ## Metrics (validation split of the training corpus; not human data)
 - greedy exact match: {_pct(v.get("best_exact"))}
 - confidence temperature: {cal.get("temperature", 1.0)}; ECE {_pct(cal.get("ece_before"))} → {_pct(cal.get("ece_after"))}

@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Optional, Sequence
 
 from ..domain import load_domain
-from .base_models import build_embedded, load_seq2seq, subword_codec
+from .base_models import build_embedded, load_seq2seq, load_warm_start, subword_codec
 from .config import EMBEDDED, LabelType, TrainConfig
 from .label_codec import label_vocabulary
 from .manifest import Manifest, file_sha256
@@ -121,10 +121,15 @@ def _use_bf16(wanted: Optional[bool], model) -> bool:
     return " amx_bf16" in flags or " avx512_bf16" in flags
 
 
-def _budget(cfg: TrainConfig, n_train: int) -> Budget:
-    """The step budget: max_steps, else epochs, else derived from the corpus size."""
+def _budget(cfg: TrainConfig, n_train: int, warm: bool = False) -> Budget:
+    """The step budget: max_steps, else epochs, else derived from the corpus size (a warm start's
+    automatic ceiling scaled by ``warm_steps_scale``)."""
     if cfg.max_steps is None and cfg.epochs is None:
-        return auto_budget(n_train, cfg.batch_size)
+        auto = auto_budget(n_train, cfg.batch_size)
+        if not warm:
+            return auto
+        ceiling = max(10, round(cfg.warm_steps_scale * auto.ceiling))
+        return Budget(floor=max(1, ceiling // 3), ceiling=ceiling, eval_every=max(5, ceiling // 20))
     total = cfg.max_steps or math.ceil(math.ceil(n_train / cfg.batch_size) * cfg.epochs)
     return Budget(floor=max(1, total // 3), ceiling=total, eval_every=max(5, total // 20))
 
@@ -160,6 +165,14 @@ def _scorer(model, tokenizer, codec, val, noised, max_new_tokens, average):
     return score
 
 
+def _init_record(path, init: Optional[Manifest]) -> Optional[dict]:
+    """What a warm start started from (the manifest's ``training.init_from``; None for a fresh start)."""
+    if init is None:
+        return None
+    return {"model": Path(path).name, "base_model": init.base_model, "data": dict(init.data),
+            "steps": init.training.get("steps"), "init_from": init.training.get("init_from")}
+
+
 def train(config: TrainConfig, callbacks: Sequence = ()) -> TrainResult:
     """Fine-tune a translator; raises ValueError on bad input, ModelLoadError on a bad base model.
     ``callbacks`` are extra ``TrainerCallback`` objects (e.g. for a benchmark's own monitoring)."""
@@ -175,26 +188,30 @@ def train(config: TrainConfig, callbacks: Sequence = ()) -> TrainResult:
         torch.set_num_threads(cfg.num_threads)
     random.seed(cfg.seed)
     torch.manual_seed(cfg.seed)
-    if cfg.base_model == EMBEDDED:
+    scheme, init, base_model = NUMBER_WORDS if cfg.normalize_numbers else "", None, cfg.base_model
+    if cfg.init_from is not None:  # warm start: the saved model's weights, codec and input normalisation
+        model, tokenizer, codec, init = load_warm_start(cfg.init_from, domain.name, syntax, words)
+        scheme, base_model = init.input_normalization, init.base_model
+    elif cfg.base_model == EMBEDDED:
         model, tokenizer, codec = build_embedded(words, cfg.encoder_layers, cfg.decoder_layers)
-        if cfg.freeze_embeddings:
-            model.encoder.embeddings.word_embeddings.weight.requires_grad_(False)
     else:
         model, tokenizer = load_seq2seq(cfg.base_model)
         codec = subword_codec(model, tokenizer, words)
+    if base_model == EMBEDDED and cfg.freeze_embeddings:
+        model.encoder.embeddings.word_embeddings.weight.requires_grad_(False)
+    learning_rate = cfg.learning_rate * (cfg.warm_lr_scale if init else 1.0)
 
-    scheme = NUMBER_WORDS if cfg.normalize_numbers else ""
     train_rows, val_rows = split_validation(examples, cfg.validation_fraction, cfg.max_validation_rows, cfg.seed)
     encoded = _encode_rows(train_rows, tokenizer, codec, domain, syntax, scheme, cfg.max_source_tokens)
     val = _encode_rows(val_rows, tokenizer, codec, domain, syntax, scheme, cfg.max_source_tokens)
     max_label = max(len(codec.encode(domain.print(f, syntax))) for f in domain.formulas)
-    budget = _budget(cfg, len(encoded))
+    budget = _budget(cfg, len(encoded), warm=init is not None)
 
     scratch = Path(cfg.out_dir) / "_trainer"
     bf16 = _use_bf16(cfg.bf16, model)
     args = TrainingArguments(
         output_dir=str(scratch), per_device_train_batch_size=cfg.batch_size,
-        max_steps=budget.ceiling, learning_rate=cfg.learning_rate,
+        max_steps=budget.ceiling, learning_rate=learning_rate,
         warmup_steps=int(cfg.warmup_ratio * budget.ceiling), weight_decay=cfg.weight_decay,
         lr_scheduler_type="linear", logging_steps=cfg.logging_steps, save_strategy="no",
         report_to=[], disable_tqdm=not cfg.progress, seed=cfg.seed, dataloader_num_workers=0,
@@ -239,13 +256,14 @@ def train(config: TrainConfig, callbacks: Sequence = ()) -> TrainResult:
     else:
         status = TrainStatus.COMPLETED
     manifest = Manifest(
-        domain=domain.name, labels=syntax, base_model=cfg.base_model, codec=codec.to_dict(),
+        domain=domain.name, labels=syntax, base_model=base_model, codec=codec.to_dict(),
         max_label_tokens=max_label, max_source_tokens=cfg.max_source_tokens, input_normalization=scheme,
         data={"file": Path(cfg.train_file).name, "sha256": file_sha256(cfg.train_file), "rows": len(examples),
               "train_rows": len(train_rows), "validation_rows": len(val_rows)},
         training={"status": status.value, "steps": trainer.state.global_step,
                   "best_step": history.best_step if val else trainer.state.global_step,
-                  "budget": asdict(budget), "validation": history.to_dict() if val else None,
+                  "budget": asdict(budget), "learning_rate": learning_rate,
+                  "init_from": _init_record(cfg.init_from, init), "validation": history.to_dict() if val else None,
                   "epochs": round(float(trainer.state.epoch or 0.0), 3), "seconds": round(seconds, 1),
                   "first_loss": losses[0] if losses else None,
                   "final_loss": losses[-1] if losses else None, "mean_loss": out.training_loss,
