@@ -36,7 +36,8 @@ class PlannerConfig:
     the verifier between knots.  ``time_limit`` [s] bounds the whole call
     (model building included); ``mip_gap`` is the relative optimality gap.
     ``max_improving_solutions`` > 0 stops branch and bound after that many
-    improving incumbents (0: run to ``mip_gap``); ``polish`` then re-solves the
+    improving incumbents (0: run to ``mip_gap``), ``max_nodes`` > 0 after that many
+    nodes (HiGHS, Gurobi); ``polish`` then re-solves the
     LP with all binaries fixed, i.e. the best trajectory for the discrete
     schedule found (which regions when, which loop).  Such plans are FEASIBLE,
     not OPTIMAL: the time-indexed encoding's LP bound is weak (0 effort until
@@ -52,7 +53,11 @@ class PlannerConfig:
     ``time_limit`` bounds the coarse plan (a second try gets 0.3 of the limit when
     the first found none) and ``refine_time_share``, plus what the coarse plan
     left of its share, the fine passes (the best plan at that point is
-    returned, FEASIBLE unless a bound certifies it).  0 or 1: off.  ``coarser_first`` (no
+    returned, FEASIBLE unless a bound certifies it).  0 or 1: off.  The effort, not the
+    shares, decides the plan unless the machine is very slow: the coarse MILP stops after
+    ``coarse_max_nodes`` nodes, each fine pass after ``pass_max_nodes`` and the local search
+    after ``refine_passes`` passes, so the plan is the same on any CPU and load (HiGHS with one
+    thread is deterministic); the shares are the backstop.  ``coarser_first`` (no
     obstacles): first a plan of T/(2r) steps ending hovering, then the T/r one when that finds
     none (see :func:`~.refine.coarse_configs`).
     ``loop``: ``free`` lets the solver pick the loop-back step (λ, T binaries);
@@ -75,6 +80,7 @@ class PlannerConfig:
     margin: float = field(default=0.02, metadata=meta("Outside a region counts only this far from it (regions are closed) [m]", 0.0, 1.0))
     mip_gap: float = field(default=0.2, metadata=meta("Relative MIP optimality gap", 0.0, 1.0))
     max_improving_solutions: int = field(default=0, metadata=meta("Stop branch and bound after this many improving plans (0: run to mip_gap)", 0, 1000))
+    max_nodes: int = field(default=0, metadata=meta("Stop branch and bound after this many nodes, a limit of effort rather than time (0: none)", 0, 10_000_000))
     loop: str = field(default="auto", metadata=meta("Loop-back step: auto (hover, else free), hover (end hovering), free", choices=LOOPS))
     polish: bool = field(default=True, metadata=meta("Re-solve the LP with the binaries fixed after an early stop"))
     threads: int = field(default=1, metadata=meta("Solver threads", 1, 64))
@@ -86,6 +92,9 @@ class PlannerConfig:
     refine_time_share: float = field(default=0.025, metadata=meta("Share of time_limit the fine MILPs near the coarse plan's schedule may use (plus what the coarse plan left of its share) before the best plan is taken", 0.01, 0.99))
     coarser_first: bool = field(default=True, metadata=meta("Without obstacles, plan first with twice the coarse step (T/(2r) steps, when at least 5) and fall back to T/r steps when that finds none"))
     refine_window: int = field(default=2, metadata=meta("Local search: fine steps each binary may move from the best plan's schedule per pass", 1, 20))
+    coarse_max_nodes: int = field(default=200, metadata=meta("Branch-and-bound nodes of the coarse MILP: its effort, the same on any CPU (0: only coarse_time_share)", 0, 10_000_000))
+    pass_max_nodes: int = field(default=1, metadata=meta("Branch-and-bound nodes of each fine pass near the schedule (1: the root, with its heuristics; 0: only the time shares)", 0, 10_000_000))
+    refine_passes: int = field(default=2, metadata=meta("Local search: at most this many windowed passes after the snap", 0, 100))
 
     def __post_init__(self) -> None:
         self.start = [float(v) for v in (self.start or [])]

@@ -10,9 +10,9 @@ Stages, each a method and each timed in :class:`~.results.Timing`:
    schedule; with obstacles a second, finer coarse plan when the first fails), else the full lasso MILP
    (:mod:`.encoding`) for each allowed loop kind, within what is left of ``time_limit``;
    it ends in one :class:`~.solve.SolveOutcome`;
-5. ``_finish``: the outcome's status, independent verification (:mod:`.verify`) and the
-   certified gap.  A plan that fails verification is returned as ERROR with the
-   violations, never as a success.
+5. ``_finish`` (:mod:`.certify`): the outcome's status, independent verification
+   (:mod:`.verify`) and the certified gap.  A plan that fails verification is returned as
+   ERROR with the violations, never as a success.
 
 Each call builds its own model, so one :class:`Planner` may serve calls from several threads.
 """
@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
 from typing import Optional, Sequence, Union
 
 import numpy as np
@@ -29,6 +28,7 @@ import numpy as np
 from ..ltl.ast import Formula, atoms
 from ..ltl.errors import LTLSyntaxError
 from ..ltl.infix import parse_infix, print_infix
+from .certify import Attempt as _Attempt, certify, finish, lower_bound
 from .config import PlannerConfig
 from .dynamics import DOUBLE_INTEGRATOR, POS, VEL, start_state
 from .precheck import unsatisfiable_reason
@@ -54,16 +54,6 @@ class PlanError(Exception):
     def __init__(self, kind: ErrorKind, message: str):
         super().__init__(message)
         self.kind, self.message = kind, message
-
-
-@dataclass
-class _Attempt:
-    """What the search ended with: the outcome, the loop kind, whether it came from the shortcut."""
-
-    out: "object"  # solve.SolveOutcome (casadi is imported only when a model is built)
-    hover: bool
-    refined: bool = False
-    note: str = ""
 
 
 class Planner:
@@ -162,7 +152,8 @@ class Planner:
                 coarse = Planner(ccfg, self.world, self.dynamics).plan(formula, start=x0)
                 if retry and coarse.status is PlanStatus.TIMEOUT and time.perf_counter() < deadline:
                     # no incumbent in the short share (a loaded machine): once more with the long one
-                    longer = ccfg.replace(time_limit=max(ccfg.time_limit, COARSE_RETRY_SHARE * cfg.time_limit - tried))
+                    longer = ccfg.replace(time_limit=max(ccfg.time_limit, COARSE_RETRY_SHARE * cfg.time_limit - tried),
+                                          max_nodes=0)  # the node limit ran out (or the share): time decides
                     coarse = Planner(longer, self.world, self.dynamics).plan(formula, start=x0)
                 elif not retry:
                     tried += time.perf_counter() - t_try
@@ -215,10 +206,13 @@ class Planner:
     def _improve(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, best, deadline: float,
                  timing: Timing):
         """Local search: the fine MILP within ``refine_window`` steps of the best plan's schedule,
-        again around each better plan, until one is certified, none is better, or ``deadline``."""
+        again around each better plan, until one is certified, none is better, ``refine_passes``
+        passes are done, or ``deadline``."""
         from .solve import Outcome
 
-        while not self._certified(formula, cfg, x0, hover, best) and time.perf_counter() < deadline - MIN_PASS:
+        for _ in range(cfg.refine_passes):
+            if self._certified(formula, cfg, x0, hover, best) or time.perf_counter() >= deadline - MIN_PASS:
+                break
             out = self._solve(formula, cfg, x0, hover, deadline, timing, as_plan(best, cfg),
                               width=cfg.refine_window)
             if out.outcome not in (Outcome.OPTIMAL, Outcome.FEASIBLE) or out.objective >= best.objective * (1 - 1e-3):
@@ -227,8 +221,7 @@ class Planner:
         return best
 
     def _certified(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, out) -> bool:
-        return self._certify(out.objective, self._lower_bound(formula, cfg, x0, hover, out), cfg)[0] \
-            is PlanStatus.OPTIMAL
+        return certify(out.objective, self._lower_bound(formula, cfg, x0, hover, out), cfg)[0] is PlanStatus.OPTIMAL
 
     def _solve(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, deadline: float,
                timing: Timing, coarse: Optional[PlanResult] = None, width: Optional[int] = None):
@@ -251,8 +244,12 @@ class Planner:
         if left <= 0:
             return SolveOutcome(Outcome.TIMEOUT, "the time limit ran out while building the MILP", 0.0, sizes=sizes)
         with timing.stage("solve"):
-            # a restricted pass must beat the best plan, not its own weak bound by mip_gap
-            out = solve(model, cfg if coarse is None else cfg.replace(mip_gap=min(cfg.mip_gap, PASS_GAP)), left)
+            # a restricted pass must beat the best plan, not its own weak bound by mip_gap; a windowed one
+            # stops after pass_max_nodes (the root's heuristics find its plans; proving them costs seconds)
+            if coarse is not None:
+                cfg = cfg.replace(mip_gap=min(cfg.mip_gap, PASS_GAP),
+                                  max_nodes=cfg.pass_max_nodes if width is not None else cfg.max_nodes)
+            out = solve(model, cfg, left)
         out.sizes = sizes
         if coarse is not None:
             out.dual_bound = math.nan  # a bound of the restricted model, not of the problem
@@ -260,57 +257,8 @@ class Planner:
 
     def _finish(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, attempt: _Attempt, timing: Timing,
                 result, t_call: float) -> PlanResult:
-        """Status from the outcome, verification, certified gap."""
-        from .solve import Outcome
-
-        out, hover, note = attempt.out, attempt.hover, attempt.note
-        sizes = out.sizes
-        if out.outcome is Outcome.INFEASIBLE:
-            return result(PlanStatus.INFEASIBLE, f"no trajectory of {cfg.horizon} steps x {cfg.dt:g} s satisfies it "
-                          f"(regions closed, outside counting {cfg.margin:g} m away) within the speed and "
-                          f"acceleration limits ({cfg.solver} proved the MILP infeasible){note}", **sizes)
-        if out.outcome is Outcome.TIMEOUT:
-            return result(PlanStatus.TIMEOUT, f"no plan found within the time limit of {cfg.time_limit:g} s: "
-                          f"{out.message} (time: {timing.where(time.perf_counter() - t_call)}){note}", **sizes)
-        if out.outcome in (Outcome.FAILED, Outcome.BUILD_FAILED):
-            kind = ErrorKind.BUILD_FAILED if out.outcome is Outcome.BUILD_FAILED else ErrorKind.SOLVER_FAILED
-            return result(PlanStatus.ERROR, out.message, error_kind=kind, **sizes)
-        states, inputs = out.X.T.copy(), out.U.T.copy()
-        loop = int(np.argmax(out.lam))
-        with timing.stage("verify"):
-            violations = verify_plan(formula, self.world, cfg, states, inputs, loop, x0, self.dynamics)
-        plan = dict(times=np.arange(cfg.horizon + 1) * cfg.dt, states=states, inputs=inputs, loop_index=loop,
-                    objective=out.objective, violations=violations, verified=not violations, **sizes)
-        if violations:
-            return result(PlanStatus.ERROR, "the solver's plan failed verification: " + "; ".join(violations),
-                          error_kind=ErrorKind.VERIFICATION_FAILED, **plan)
-        lb = self._lower_bound(formula, cfg, x0, hover, out)
-        loop_kind = "hover at the end" if hover else "loop chosen by the solver"
-        if attempt.refined:
-            status, why = self._certify(out.objective, lb, cfg)
-        else:
-            status = PlanStatus.OPTIMAL if out.outcome is Outcome.OPTIMAL else PlanStatus.FEASIBLE
-            why = (f"optimal within the {cfg.mip_gap:g} MIP gap" if status is PlanStatus.OPTIMAL
-                   else f"best plan at the solver's limit, not proven optimal: {out.message}")
-        return result(status, f"plan found and verified ({why}; {loop_kind})", lower_bound=lb, **plan)
+        """Status from the outcome, verification, certified gap (:func:`~.certify.finish`)."""
+        return finish(formula, self.world, self.dynamics, cfg, x0, attempt, timing, result, t_call)
 
     def _lower_bound(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, out) -> float:
-        """The best proven bound: the solver's (full models only) or the geometric effort bound.
-
-        Both bound the problem the plan solves: with ``loop: auto`` that is the hover problem when
-        the plan hovers (hover is tried first), else the free-loop one."""
-        lb = out.dual_bound if math.isfinite(out.dual_bound) else 0.0
-        if not np.any(x0[6:9]):
-            from .bounds import effort_lower_bound
-
-            lb = max(lb, effort_lower_bound(formula, self.world, x0[:3], cfg.horizon, cfg.dt, hover=hover))
-        return lb if lb > 0 else math.nan
-
-    @staticmethod
-    def _certify(objective: float, lb: float, cfg: PlannerConfig) -> tuple[PlanStatus, str]:
-        """Status of a coarse-to-fine plan: OPTIMAL only when a valid lower bound proves the gap."""
-        if lb > 0 and objective <= lb * (1 + cfg.mip_gap):
-            return PlanStatus.OPTIMAL, (f"coarse-to-fine schedule; within {100 * (objective / lb - 1):.0f}% of a "
-                                        f"proven lower bound, inside the {cfg.mip_gap:g} MIP gap")
-        gap = f", {100 * (objective / lb - 1):.0f}% above a proven lower bound" if lb > 0 else ""
-        return PlanStatus.FEASIBLE, f"coarse-to-fine schedule, not proven optimal{gap}"
+        return lower_bound(formula, self.world, cfg, x0, hover, out)

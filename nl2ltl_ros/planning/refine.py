@@ -76,7 +76,7 @@ def coarse_config(cfg: PlannerConfig, formula: Formula) -> Optional[PlannerConfi
     if any(isinstance(g, Unary) and g.op is Op.NEXT for g in subformulas(formula)):
         return None
     tc = int(cfg.horizon) // r
-    return cfg.replace(horizon=tc, dt=cfg.dt * cfg.horizon / tc, coarse_factor=0,
+    return cfg.replace(horizon=tc, dt=cfg.dt * cfg.horizon / tc, coarse_factor=0, max_nodes=cfg.coarse_max_nodes,
                        time_limit=max(cfg.time_limit * cfg.coarse_time_share, 0.1))
 
 

@@ -54,6 +54,8 @@ def solver_options(cfg: PlannerConfig, time_limit: float, solution_limit: int = 
              "threads": int(cfg.threads), "random_seed": 0}
         if solution_limit > 0:
             h["mip_max_improving_sols"] = int(solution_limit)
+        if cfg.max_nodes > 0:
+            h["mip_max_nodes"] = int(cfg.max_nodes)
         base["highs"] = h
     elif cfg.solver == "cbc":
         base["cbc"] = {"MaximumSeconds": t, "AllowableFractionGap": float(cfg.mip_gap), "logLevel": 0}
@@ -61,6 +63,8 @@ def solver_options(cfg: PlannerConfig, time_limit: float, solution_limit: int = 
         g = {"TimeLimit": t, "MIPGap": float(cfg.mip_gap), "OutputFlag": 0, "Threads": int(cfg.threads)}
         if solution_limit > 0:
             g["SolutionLimit"] = int(solution_limit)
+        if cfg.max_nodes > 0:
+            g["NodeLimit"] = float(cfg.max_nodes)
         base["gurobi"] = g
     return base
 
