@@ -7,3 +7,7 @@ The only package that imports rclpy and ROS message types.  Entry points:
 every message answered, replay memory) and its console script is
 ``run_node(MyNode, "my_node", args)`` (:mod:`.spin`).
 """
+
+from . import sigint as _sigint
+
+_sigint.hold_in_node_process()  # a node executable: Ctrl-C is held until its node spins (sigint.py)

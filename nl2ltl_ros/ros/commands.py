@@ -84,15 +84,14 @@ def _bringup_processes(translator_params, planner_params, model_dir, ns, ros_arg
     try:
         sup.start()
         while code is None and not stop.wait(0.3):
-            code = sup.poll()
+            code = sup.poll(stopping=stop.is_set)
     finally:
         exits = sup.stop()
         for sig, h in old.items():
             signal.signal(sig, h)
     if code is not None:
         return code
-    clean = (0, -signal.SIGINT, -signal.SIGTERM)
-    unclean = [(c.name, e) for c, e in zip([c for c in sup.children if c.proc is not None], exits) if e not in clean]
+    unclean = sup.unclean(exits)
     for name, e in unclean:  # say which child made the bringup fail, and how
         print(f"{name} exited with code {e} on shutdown", file=sys.stderr, flush=True)
     return 1 if unclean else 0

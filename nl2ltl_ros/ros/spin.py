@@ -5,7 +5,8 @@
     def main(args=None) -> int:
         return run_node(PlannerNode, "planner_node", args)
 
-Exit codes: 0 after Ctrl-C/shutdown, 2 for invalid parameters (``ConfigError``:
+Exit codes: 0 after Ctrl-C/shutdown (also a Ctrl-C while the node starts: it is held
+until the node is built, see :mod:`.sigint`), 2 for invalid parameters (``ConfigError``:
 one line naming the parameter and its range, no traceback), 1 when the node
 cannot start for another reason (``StartError`` or any exception: one line).
 """
@@ -20,6 +21,7 @@ import rclpy
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
 
+from . import sigint
 from .messages import safe_log
 from .params import ConfigError
 
@@ -34,10 +36,12 @@ def spin_until_shutdown(node: Node, *, num_threads: int = 2) -> int:
     executor = MultiThreadedExecutor(num_threads=num_threads, context=node.context)
     executor.add_node(node)
     try:
+        sigint.go_live()  # raises KeyboardInterrupt if a Ctrl-C came while the node was starting
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        sigint.stopping()  # a second Ctrl-C must not interrupt the shutdown
         executor.shutdown()
         node.destroy_node()
     return 0
@@ -68,9 +72,13 @@ def run_node(factory: Callable[[], Node], name: str, args: Optional[list] = None
 def _run_node(factory: Callable[[], Node], name: str, args: Optional[list], num_threads: int) -> int:
     try:
         rclpy.init(args=args)
+    except KeyboardInterrupt:  # not a node process (SIGINT not held): Ctrl-C while starting
+        return 0
     except Exception as e:  # noqa: BLE001 - a malformed --ros-args: rcl's message, one line
         return _fail(name, f"invalid ROS arguments: {str(e).splitlines()[0]}", 2)
     try:
+        if sigint.stop_requested():  # Ctrl-C while loading: stop before building the node
+            return 0
         try:
             node = factory()
         except ConfigError as e:
@@ -78,12 +86,13 @@ def _run_node(factory: Callable[[], Node], name: str, args: Optional[list], num_
         except (KeyboardInterrupt, ExternalShutdownException):
             return 0
         except Exception as e:  # noqa: BLE001 - StartError, a missing world, a model that does not load
-            if not rclpy.ok():  # stopped (Ctrl-C) while starting
+            if sigint.stop_requested() or not rclpy.ok():  # stopped (Ctrl-C) while starting
                 return 0
             return _fail(name, f"cannot start: {str(e).splitlines()[0] if str(e) else type(e).__name__}", 1)
         return spin_until_shutdown(node, num_threads=num_threads)
     except KeyboardInterrupt:
         return 0
     finally:
+        sigint.stopping()
         if rclpy.ok():
             rclpy.shutdown()

@@ -117,6 +117,23 @@ def test_bringup_processes_restarts_a_killed_child_and_keeps_the_other(bringup, 
 
 
 @pytest.mark.slow
+@pytest.mark.timeout(600)
+def test_bringup_processes_stops_cleanly_on_ctrl_c_right_after_a_restart(bringup, tiny_model, tmp_path):
+    """The restarted planner is still importing when Ctrl-C comes (test_supervisor.py has the
+    deterministic cases); before sigint.py, the interrupted import printed a traceback, or exited 1."""
+    tp = _wildcard_params(tmp_path / "t.yaml", model_dir=str(tiny_model))
+    b = bringup("--processes", "--translator-params", str(tp))
+    assert wait_until(lambda: b.find("started translator_node")), b.log()
+    ppid = int(re.findall(r"pid (\d+)", b.find("started translator_node"))[1])
+    assert wait_until(lambda: b.find("planning in world"), 2 * WAIT_S), b.log()[-3000:]
+    os.kill(ppid, signal.SIGKILL)
+    assert wait_until(lambda: b.find("restarted it as pid")), b.log()[-3000:]
+    assert b.stop() == 0, b.log()[-3000:]
+    assert "Traceback" not in b.log() and "on shutdown" not in b.log(), b.log()[-3000:]
+    assert b.log().count("restarted it as pid") == 1
+
+
+@pytest.mark.slow
 @pytest.mark.timeout(300)
 @pytest.mark.parametrize("mode", [[], ["--processes"]], ids=["one-process", "processes"])
 def test_bringup_passes_ros_args_and_stops_with_2_on_a_bad_parameter(mode, tiny_model, tmp_path):

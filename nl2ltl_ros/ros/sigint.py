@@ -1,0 +1,96 @@
+"""Ctrl-C in a node process: held while it starts, once while it runs, ignored while it stops.
+
+A node executable spends its first 0.5-10 s loading (rclpy, numpy, the MILP stack, torch and a
+model).  Python's default SIGINT handling raises KeyboardInterrupt wherever that load is, and
+some loaders turn it into another error: numpy's C-extension import reports an ImportError
+("PyCapsule_Import could not import module datetime").  The node then left with a traceback and
+exit code 1, which ``bringup --processes`` read as an unclean shutdown whenever it was stopped
+soon after it had started or restarted a child (2 of 40 planner_node starts interrupted at a
+random time in its first 1.2 s, at load 8).  So in a node process (:func:`node_process`) SIGINT
+is *held* from the first import of ``nl2ltl_ros.ros`` until the node is built:
+
+* a SIGINT while held is remembered (:func:`stop_requested`); ``spin.run_node`` checks it after
+  ``rclpy.init`` and after building the node, and then exits 0 (a clean stop) without spinning;
+* :func:`go_live`, just before spinning, makes the next SIGINT raise KeyboardInterrupt as usual
+  (rclpy's handler, which ``rclpy.init`` put in front of this one, wakes the executor first);
+* :func:`stopping`: every later SIGINT is ignored, the node is already stopping (a terminal's
+  Ctrl-C reaches the bringup and its children, then the bringup forwards one more).
+
+The window before this module runs (Python's start-up, ``site`` and ``.pth`` files: a SIGINT there
+exits 1 too) is closed by the supervisor, which starts its children with SIGINT blocked.
+SIGTERM and SIGKILL are untouched.  In any other process (tests, ``nl2ltl-ros``) nothing is
+installed and the functions below are no-ops.  This module imports nothing heavy: it must run
+before rclpy and numpy load.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import sys
+import threading
+from typing import Optional, Sequence
+
+NODES = frozenset({"translator_node", "planner_node", "sim_node", "monitor_node"})
+HELD, LIVE, STOPPING = "held", "live", "stopping"
+
+
+class _Gate:
+    state: Optional[str] = None  # None: not installed (not a node process)
+    requested = False
+
+
+_gate = _Gate()
+
+
+def _handler(signum, frame) -> None:
+    if _gate.state == LIVE:
+        _gate.state = STOPPING
+        raise KeyboardInterrupt
+    _gate.requested = True  # held: remembered; stopping: already on its way out
+
+
+def node_process(orig_argv: Optional[Sequence[str]] = None, argv0: Optional[str] = None) -> bool:
+    """Whether this process is a node executable: its console script (``planner_node ...``,
+    ``ros2 run nl2ltl_ros planner_node``: ``sys.argv[0]``) or ``python -m nl2ltl_ros.ros.planner_node``
+    (``sys.orig_argv``: while ``-m`` imports the package, ``sys.argv[0]`` is still ``"-m"``)."""
+    orig = list(getattr(sys, "orig_argv", []) if orig_argv is None else orig_argv)
+    if "-m" in orig[:-1]:
+        return orig[orig.index("-m") + 1].rpartition(".")[2] in NODES
+    argv0 = (sys.argv[0] if sys.argv else "") if argv0 is None else argv0
+    return os.path.basename(argv0).removesuffix(".py") in NODES
+
+
+def hold_in_node_process() -> bool:
+    """Hold SIGINT if this is a node process (main thread only; an inherited SIG_IGN, e.g. a
+    background job of a script, is kept); whether it is held.  A supervisor starts its children
+    with SIGINT blocked (``supervisor.Supervisor``), so that a Ctrl-C during Python's own start-up
+    waits in the kernel: it is unblocked here, once the handler can take it."""
+    if (_gate.state is None and node_process() and threading.current_thread() is threading.main_thread()
+            and signal.getsignal(signal.SIGINT) is not signal.SIG_IGN):
+        signal.signal(signal.SIGINT, _handler)
+        _gate.state = HELD
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})  # a pending one is held now
+    return _gate.state == HELD
+
+
+def stop_requested() -> bool:
+    """A SIGINT came while the node was starting."""
+    return _gate.requested
+
+
+def go_live() -> None:
+    """Start-up is over: the next SIGINT raises KeyboardInterrupt; one that came while held
+    raises it now.  Call it inside the ``try`` that catches KeyboardInterrupt."""
+    if _gate.state != HELD:
+        return
+    _gate.state = LIVE  # first: a SIGINT from here on raises in _handler, none is lost
+    if _gate.requested:
+        _gate.state = STOPPING
+        raise KeyboardInterrupt
+
+
+def stopping() -> None:
+    """The node is shutting down: later SIGINTs are ignored."""
+    if _gate.state is not None:
+        _gate.state = STOPPING
