@@ -127,9 +127,10 @@ def _fill(template: str, choose, **words) -> str:
     return " ".join(template.format(**words).split())
 
 
-def say_complement(c: Complement, choose) -> str:
-    """A noun phrase for "any non <x> <noun>" that names the rest or excepts x."""
-    return _fill(choose.pick(lx.COMPLEMENT_NPS), choose, x=c.excluded, noun=c.noun, one=c.one,
+def say_complement(c: Complement, choose, listed: bool) -> str:
+    """A noun phrase for "any non <x> <noun>" that names the rest (``listed``) or excepts x."""
+    forms = lx.COMPLEMENT_LISTED if listed else lx.COMPLEMENT_EXCEPTED
+    return _fill(choose.pick(forms), choose, x=c.excluded, noun=c.noun, one=c.one,
                  rest_and=word_list(c.rest, "and", choose), rest_or=word_list(c.rest, "or", choose))
 
 

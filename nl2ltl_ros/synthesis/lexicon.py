@@ -95,7 +95,7 @@ NARRATIVE = ("you should {s}", "you need to {s}", "your task is to {s}", "the ro
 NON_VERB_OPENERS = frozenset({
     "before", "after", "once", "without", "first", "the", "your", "a", "an", "if", "while",
     "when", "to", "in", "from", "eventually", "always", "never", "at", "any", "every", "all",
-    "landmark", "floor", "level", "do", "don't",
+    "landmark", "floor", "level", "do", "don't", "skipping", "ignoring", "leaving", "except",
 })
 
 #: interchangeable content words of robot commands (meaning-preserving substitutions
@@ -161,11 +161,15 @@ COLOURS = frozenset({"red", "blue", "green", "yellow", "orange", "purple", "pink
                      "brown", "grey", "gray", "violet", "cyan", "magenta"})
 COLOUR_NOUNS = ("colour", "color")
 COLOURED = ("coloured", "colored")
-#: "any non {x} {noun}" said by the values it keeps ({rest_and}, {rest_or}) or by excepting {x}
-COMPLEMENT_NPS = (
+#: "any non {x} {noun}" said by the values it keeps ({rest_and}, {rest_or}) ...
+COMPLEMENT_LISTED = (
     "the {rest_and} {noun}", "only the {rest_and} {noun}", "{rest_and} {noun}", "only {rest_and} {noun}",
     "any {rest_or} {one}", "all {noun} that are {rest_or}", "every {one} that is {rest_or}",
-    "{noun} that are {rest_or}", "all the {rest_and} {noun}",
+    "{noun} that are {rest_or}", "all the {rest_and} {noun}", "all {rest_and} {noun}", "every {rest_or} {one}",
+    "any {one} that is {rest_or}", "{rest_and} {noun} only", "just the {rest_and} {noun}",
+)
+#: ... or by excepting {x}
+COMPLEMENT_EXCEPTED = (
     "{noun} of any {colour} but {x}", "{noun} of any {colour} other than {x}", "{noun} of any {colour} except {x}",
     "all the {noun} but the {x} ones", "all {noun} except {x} ones", "everything except the {x} {noun}",
     "all {noun} apart from the {x} ones", "all {noun} save the {x} ones", "all but {x} {noun}",

@@ -121,7 +121,6 @@ PHRASEBOOK: dict[str, tuple[str, ...]] = {
         "move to {not:b} and then {go:a}",
         "{go:a} by way of {not:b}",
         "go through {not:b} and into {a}",
-        "{go:a} , passing only through {not:b}",
         "{go:a} via {rest:a,b} but not {b}",
         "{go:a} through {rest:a,b} , not {b}",
         "go through {rest:a,b} but not {b} to {a}",

@@ -103,6 +103,7 @@ class Realiser:
         self.universes = cx.universe_values(domain)
         self.rooms = cx.room_partition(domain)
         self.name_values = True  # "the red , blue , yellow and green cubes" for "any cubes"
+        self.listed = False  # always name a complement by the values it keeps
 
     def _ground(self, verbs: Sequence[T]) -> Sequence[T]:
         """``verbs`` without the flying ones unless the robot flies."""
@@ -116,8 +117,9 @@ class Realiser:
         ap = self.domain.ap(name)
         # set complements: "not red" said by the other colours or by excepting red (FirstChoice
         # picks False: back-translation keeps the domain's own words)
-        if name in self.complements and self.choose.pick((False, True)):
-            return cx.say_complement(self.complements[name], self.choose)
+        if name in self.complements and (self.listed or self.choose.pick((False, True))):
+            return cx.say_complement(self.complements[name], self.choose,
+                                     listed=self.listed or self.choose.pick((True, False)))
         if name in self.universes and self.choose.pick((False, False, True)):
             return cx.say_universe(*self.universes[name], self.choose, self.name_values)
         options = ap.descriptions

@@ -116,8 +116,11 @@ class RulesParaphraser:
         c = self.complements[assignment[roles[0]]]
         realiser = Realiser(self.domain, choose)
         realiser.name_values = False  # not "the red , blue and green cubes , but leave the red ones"
-        text = realiser.fill(choose.pick(structure.english), {**assignment, roles[0]: c.universe})
-        return cx.say_exception(c, text, choose)
+        # said of every <noun>, or of the values kept named ("the blue , yellow and green cubes ,
+        # ignoring the red ones"): both except x
+        realiser.listed = choose.pick((False, True))
+        keep = assignment if realiser.listed else {**assignment, roles[0]: c.universe}
+        return cx.say_exception(c, realiser.fill(choose.pick(structure.english), keep), choose)
 
     def templates(self, kind: str, roles: dict[str, str]) -> tuple[str, ...]:
         """The frame's phrasings; F(a & !b) also takes "always avoid b" / "never b" wordings
