@@ -113,10 +113,10 @@ def run(tasks: list[dict], cfg: PlannerConfig, world, log_path: Path) -> list[di
     records = []
     with log_path.open("w") as log:
         for t in tqdm(tasks, desc="tasks", unit="task"):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             r = planner.plan(t["formula"], start=t["start"])
-            wall = time.perf_counter() - t0
-            rec = dict(t, status=r.status.value, verified=r.verified, wall=wall, reason=r.reason,
+            wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+            rec = dict(t, status=r.status.value, verified=r.verified, wall=wall, cpu=cpu, reason=r.reason,
                        objective=r.to_dict()["objective"], lower_bound=r.to_dict()["lower_bound"],
                        gap=None if math.isnan(r.certified_gap) else r.certified_gap,
                        milp=r.num_variables > 0, num_binaries=r.num_binaries, timing=r.timing.to_dict(),
@@ -141,6 +141,7 @@ def summarize(records: list[dict]) -> dict:
     for fam in [f for f in list(FAMILIES) + ["dataset (random start)", "all tasks"] if f in groups]:
         rs = groups[fam]
         times = [r["wall"] for r in rs]
+        cpus = [r["cpu"] for r in rs if "cpu" in r]  # process CPU seconds (what a load-free machine would take)
         gaps = [r["gap"] for r in rs if r["gap"] is not None]
         planned = [r for r in rs if r["status"] in ("optimal", "feasible") and r["verified"]]
         out[fam] = {
@@ -149,6 +150,7 @@ def summarize(records: list[dict]) -> dict:
             "infeasible_precheck": sum(r["status"] == "infeasible" and not r["milp"] for r in rs),
             "timeout": sum(r["status"] == "timeout" for r in rs), "error": sum(r["status"] == "error" for r in rs),
             "p50_s": pct(times, 50), "p95_s": pct(times, 95), "max_s": max(times, default=float("nan")),
+            "p50_cpu_s": pct(cpus, 50), "p95_cpu_s": pct(cpus, 95),
             "gap_median": float(np.median(gaps)) if gaps else float("nan"), "with_gap": len(gaps),
             "no_gap": len(planned) - len(gaps),
         }
@@ -157,12 +159,13 @@ def summarize(records: list[dict]) -> dict:
 
 def table(summary: dict) -> str:
     lines = ["| family | n | planned+verified (optimal) | infeasible (pre-check) | timeout | error | p50 s | p95 s "
-             "| max s | median certified gap (plans with a bound) |", "|---|---|---|---|---|---|---|---|---|---|"]
+             "| max s | p50 / p95 CPU s | median certified gap (plans with a bound) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for fam, v in summary.items():
         gap = f"{100 * v['gap_median']:.0f}% ({v['with_gap']}/{v['planned']})" if v["with_gap"] else "-"
         lines.append(f"| {fam} | {v['n']} | {v['planned']} ({v['optimal']}) | {v['infeasible']} "
                      f"({v['infeasible_precheck']}) | {v['timeout']} | {v['error']} | {v['p50_s']:.2f} | "
-                     f"{v['p95_s']:.2f} | {v['max_s']:.2f} | {gap} |")
+                     f"{v['p95_s']:.2f} | {v['max_s']:.2f} | {v['p50_cpu_s']:.2f} / {v['p95_cpu_s']:.2f} | {gap} |")
     return "\n".join(lines) + "\n"
 
 
@@ -203,7 +206,8 @@ def write(out: Path, records: list[dict], meta: dict) -> str:
     text = (f"**Planner task suite, world `{meta['world']}`, T = {meta['horizon']}, {meta['time_limit']:g} s limit** "
             f"({meta['size']}; load average {np.mean(loads):.1f} mean, {max(loads):.1f} max, on "
             f"{meta['cores']} cores)\n\n" + table(summary) + "\n"
-            "p50/p95/max: wall time of `Planner.plan` over all tasks of the family (pre-check verdicts included). "
+            "p50/p95/max: wall time of `Planner.plan` over all tasks of the family (pre-check verdicts included); "
+            "CPU s: its process CPU time (HiGHS with one thread), about the wall time on an idle core. "
             "'all tasks' = the families, not the dataset row.\n")
     (out / "results.json").write_text(json.dumps({"meta": meta, "summary": summary, "records": records}, indent=1))
     (out / "table.md").write_text(text)

@@ -24,7 +24,11 @@
     segment_constraints: true
     continuous_semantics: true
     coarse_factor: 4          # coarse-to-fine: schedule from a T/4-step plan (0: off)
-    coarse_time_share: 0.06   # once more with 0.3 of the limit when the coarse plan found none
-    refine_time_share: 0.025  # the fine MILPs near the coarse plan's schedule (+ what the coarse plan left): then the best plan
+    coarse_time_share: 0.2    # at most (coarse_max_nodes ends it first on most tasks); once more with 0.3 of the limit when it found none
+    refine_time_share: 0.2    # at most, the fine MILPs near the coarse plan's schedule (+ what the coarse plan left): then the best plan
     coarser_first: true       # no obstacles: first a T/8-step plan ending hovering, then T/4 when it finds none
     refine_window: 2          # local search: fine steps a binary may move from the best schedule per pass
+    max_nodes: 0              # branch-and-bound node limit of the full MILP (0: none)
+    coarse_max_nodes: 50      # effort of the coarse MILP: nodes, the same on any CPU (the share is the backstop)
+    pass_max_nodes: 1         # effort of each fine pass: the root node and its heuristics
+    refine_passes: 2          # local search: at most this many windowed passes after the snap

@@ -17,7 +17,13 @@ schedule is close to the fine one's.  So (``coarse_factor = r``):
    finer steps (typically 10-25% less effort than the seed);
 4. *local search*: the fine MILP with the binaries allowed within ``± refine_window``
    fine steps of the best plan's schedule, repeated around each better plan until
-   one is certified, none is better, or the share of the time limit is spent.
+   one is certified, none is better, ``refine_passes`` passes are done, or the share of
+   the time limit is spent.
+
+Effort, not time, ends each stage on most tasks: the coarse MILP stops after
+``coarse_max_nodes`` branch-and-bound nodes and every fine pass after ``pass_max_nodes``
+(1: the root node, whose heuristics find the pass's plans; proving them costs seconds), so
+the plan is the same on any CPU and load; the time shares are only the backstop.
 
 The window constraints, for a plan ``p^c`` with ``T_c`` knots and half-width ``w``
 (``ρ = T / T_c``; in steps 3-4 the plan is already fine, ``ρ = 1``)::
