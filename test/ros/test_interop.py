@@ -23,6 +23,16 @@ from nl2ltl_ros.ros.qos import latched_qos
 pytestmark = [pytest.mark.ros]
 
 
+def _catches_sigint(pid: int) -> bool:
+    """Whether process ``pid`` has a SIGINT handler (Python installs one early in its start-up)."""
+    try:
+        status = open(f"/proc/{pid}/status").read()
+    except OSError:
+        return False
+    caught = next(int(ln.split()[1], 16) for ln in status.splitlines() if ln.startswith("SigCgt"))
+    return bool(caught & 1 << (signal.SIGINT - 1))
+
+
 def _wildcard_params(path, **values):
     """A params file in the shipped form: ``/**: ros__parameters: values``."""
     return write_params(path, "/**", **values)
@@ -119,8 +129,10 @@ def test_bringup_processes_restarts_a_killed_child_and_keeps_the_other(bringup, 
 @pytest.mark.slow
 @pytest.mark.timeout(600)
 def test_bringup_processes_stops_cleanly_on_ctrl_c_right_after_a_restart(bringup, tiny_model, tmp_path):
-    """The restarted planner is still importing when Ctrl-C comes (test_supervisor.py has the
-    deterministic cases); before sigint.py, the interrupted import printed a traceback, or exited 1."""
+    """Ctrl-C while the restarted planner imports (once its Python handles SIGINT: before that the
+    signal kills it silently, which is clean).  Before sigint.py the interrupted import printed a
+    KeyboardInterrupt traceback or, inside numpy, exited 1; test_supervisor.py has the deterministic
+    cases."""
     tp = _wildcard_params(tmp_path / "t.yaml", model_dir=str(tiny_model))
     b = bringup("--processes", "--translator-params", str(tp))
     assert wait_until(lambda: b.find("started translator_node")), b.log()
@@ -128,6 +140,8 @@ def test_bringup_processes_stops_cleanly_on_ctrl_c_right_after_a_restart(bringup
     assert wait_until(lambda: b.find("planning in world"), 2 * WAIT_S), b.log()[-3000:]
     os.kill(ppid, signal.SIGKILL)
     assert wait_until(lambda: b.find("restarted it as pid")), b.log()[-3000:]
+    new = int(b.find("restarted it as pid").split()[-1])
+    assert wait_until(lambda: _catches_sigint(new), every=0.005), b.log()[-3000:]
     assert b.stop() == 0, b.log()[-3000:]
     assert "Traceback" not in b.log() and "on shutdown" not in b.log(), b.log()[-3000:]
     assert b.log().count("restarted it as pid") == 1
