@@ -91,7 +91,7 @@ class TrainConfig:
         "Warm start: a model folder saved by train to go on training (same domain and label type); "
         "replaces --base-model, its label vocabulary and input normalisation are kept"))
     # The model is already near a good solution: the automatic step ceiling and the learning rate are
-    # scaled by these (not an explicit max_steps/epochs).  See training.py for the measurement.
+    # scaled by these (not an explicit max_steps/epochs).  See training._budget for the measurement.
     warm_steps_scale: float = field(default=0.5, metadata=meta(
         "Warm start: the automatic step ceiling as a share of a fresh start's", 0.05, 1.0))
     warm_lr_scale: float = field(default=0.5, metadata=meta(

@@ -123,7 +123,10 @@ def _use_bf16(wanted: Optional[bool], model) -> bool:
 
 def _budget(cfg: TrainConfig, n_train: int, warm: bool = False) -> Budget:
     """The step budget: max_steps, else epochs, else derived from the corpus size (a warm start's
-    automatic ceiling scaled by ``warm_steps_scale``)."""
+    automatic ceiling scaled by ``warm_steps_scale``).  Warm start from pick's synthetic-only model on
+    a golden-dev fold (103 rows): at 0.5 ceiling / 0.5 learning rate 92 steps, 26/29 on the held-out
+    fold; at the fresh start's 1 / 1, 144 steps (early stop of 184), also 26/29 (1 answer of 29
+    different), for 2x the time.  So the warm default halves both."""
     if cfg.max_steps is None and cfg.epochs is None:
         auto = auto_budget(n_train, cfg.batch_size)
         if not warm:
