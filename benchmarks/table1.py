@@ -165,6 +165,9 @@ def save(results, path):
                          f"train {g.get('train_seconds') or 0:.0f} s, {g.get('train_steps', '?')} steps "
                          f"(best {g.get('best_step', '?')}), "
                          f"eval {g['ms_per_command']} ms/cmd (batched)")
+            lines += [f"  - fold {f['fold']}: exact {_pct(f['exact'])}, semantic {_pct(f['semantic'])}, n {f['n']}, "
+                      f"{f['steps']} steps (best {f['best_step']}), {f['seconds']} s, load {f['load_average'][0]:.1f}"
+                      for f in g.get("per_fold") or ()]
     path.with_suffix(".md").write_text("\n".join(lines) + "\n")
     plot(results, path.with_suffix(".png"))
 
