@@ -32,17 +32,28 @@ class StartError(RuntimeError):
 
 def spin_until_shutdown(node: Node, *, num_threads: int = 2) -> int:
     """Spin ``node`` on a MultiThreadedExecutor (slow work in its own callback
-    group stays off the subscription thread), then destroy it; returns exit code 0."""
-    executor = MultiThreadedExecutor(num_threads=num_threads, context=node.context)
-    executor.add_node(node)
+    group stays off the subscription thread), then destroy it; returns exit code 0.
+
+    A Ctrl-C shuts the context down from rclpy's own signal thread, whatever the Python handler
+    does, so building the executor can fail with "the given context is not valid" (seen 1 in 60
+    planner_node stops at load 8): that is a stop, not a crash."""
+    executor = None
     try:
+        if sigint.stop_requested() or not node.context.ok():  # Ctrl-C while the node was built
+            return 0
+        executor = MultiThreadedExecutor(num_threads=num_threads, context=node.context)
+        executor.add_node(node)
         sigint.go_live()  # raises KeyboardInterrupt if a Ctrl-C came while the node was starting
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:  # noqa: BLE001 - only after a stop; anything else is a bug and raises
+        if node.context.ok() and not sigint.stop_requested():
+            raise
     finally:
         sigint.stopping()  # a second Ctrl-C must not interrupt the shutdown
-        executor.shutdown()
+        if executor is not None:
+            executor.shutdown()
         node.destroy_node()
     return 0
 

@@ -74,6 +74,25 @@ def test_a_node_interrupted_while_it_is_built_exits_0_without_spinning():
 
 
 @pytest.mark.timeout(300)
+def test_a_ctrl_c_that_invalidates_the_context_before_the_executor_exists_is_a_stop():
+    out = _node_script("""
+        from rclpy.node import Node
+        from nl2ltl_ros.ros.spin import run_node
+        class Probe(Node):
+            def __init__(self):
+                super().__init__("probe_node")
+                self.create_timer(0.05, lambda: print("spinning", flush=True))
+                os.kill(os.getpid(), signal.SIGINT)  # as the node is done: rclpy's thread shuts the context
+                end = time.monotonic() + 60
+                while self.context.ok() and time.monotonic() < end:
+                    time.sleep(0.01)
+        sys.exit(run_node(Probe, "probe_node"))
+    """)
+    assert out.returncode == 0, out.stderr[-3000:]  # was 1: "failed to create guard_condition", a traceback
+    assert "Traceback" not in out.stderr and "spinning" not in out.stdout, out.stderr[-3000:]
+
+
+@pytest.mark.timeout(300)
 def test_a_second_sigint_does_not_interrupt_a_node_that_is_stopping():
     out = _node_script("""
         from rclpy.node import Node
