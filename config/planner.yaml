@@ -24,7 +24,7 @@
     segment_constraints: true
     continuous_semantics: true
     coarse_factor: 4          # coarse-to-fine: schedule from a T/4-step plan (0: off)
-    coarse_time_share: 0.2    # at most (coarse_max_nodes ends it first on most tasks); once more with 0.3 of the limit when it found none
+    coarse_time_share: 0.2    # at most (coarse_max_nodes ends it first on most tasks); once more until 0.6 of the limit when it found none
     refine_time_share: 0.2    # at most, the fine MILPs near the coarse plan's schedule (+ what the coarse plan left): then the best plan
     coarser_first: true       # no obstacles: first a T/8-step plan ending hovering, then T/4 when it finds none
     refine_window: 2          # local search: fine steps a binary may move from the best schedule per pass

@@ -50,8 +50,8 @@ class PlannerConfig:
     MILPs whose binaries stay within ``refine_window`` steps of the best
     schedule so far (local search), falling back to the unrestricted MILP only
     when there is no coarse plan (see :mod:`.refine`); ``coarse_time_share`` of
-    ``time_limit`` bounds the coarse plan (a second try gets 0.3 of the limit when
-    the first found none) and ``refine_time_share``, plus what the coarse plan
+    ``time_limit`` bounds the coarse plan (a second try, without the node limit, runs until
+    0.6 of the limit has passed when the first found none) and ``refine_time_share``, plus what the coarse plan
     left of its share, the fine passes (the best plan at that point is
     returned, FEASIBLE unless a bound certifies it).  0 or 1: off.  The effort, not the
     shares, decides the plan unless the machine is very slow: the coarse MILP stops after
@@ -88,7 +88,7 @@ class PlannerConfig:
     segment_constraints: bool = field(default=True, metadata=meta("Constrain the straight segments between knots too"))
     continuous_semantics: bool = field(default=True, metadata=meta("X-free formulas: hold the formula on the continuous path between knots too, not only at the knots"))
     coarse_factor: int = field(default=4, metadata=meta("Plan first with T/r steps of r*dt and solve the full MILP near that schedule (0 or 1: off)", 0, 20))
-    coarse_time_share: float = field(default=0.2, metadata=meta("Share of time_limit the coarse plan may use at most (coarse_max_nodes ends it first on most tasks; once more with 0.3 of time_limit when it found none)", 0.01, 0.99))
+    coarse_time_share: float = field(default=0.2, metadata=meta("Share of time_limit the coarse plan may use at most (coarse_max_nodes ends it first on most tasks; once more, without the node limit, until 0.6 of time_limit since the coarse stage began, when it found none)", 0.01, 0.99))
     refine_time_share: float = field(default=0.2, metadata=meta("Share of time_limit the fine MILPs near the coarse plan's schedule may use at most (plus what the coarse plan left of its share; pass_max_nodes and refine_passes end them first on most tasks) before the best plan is taken", 0.01, 0.99))
     coarser_first: bool = field(default=True, metadata=meta("Without obstacles, plan first with twice the coarse step (T/(2r) steps, when at least 5) and fall back to T/r steps when that finds none"))
     refine_window: int = field(default=2, metadata=meta("Local search: fine steps each binary may move from the best plan's schedule per pass", 1, 20))

@@ -38,9 +38,10 @@ from .verify import verify_plan
 from .world import World, load_world
 
 
-# A coarse plan with no incumbent in its share (a loaded machine) gets this share of the time
-# limit once more: its MILP has a quarter of the full one's binaries, so it is the better bet.
-COARSE_RETRY_SHARE = 0.3
+# A coarse plan with no incumbent in its share (a loaded machine) tries once more, without its node limit,
+# until this share of the time limit has passed since the coarse stage began: its MILP has a quarter of the
+# full one's binaries, so it is the better bet than the full MILP with that time.
+COARSE_RETRY_END = 0.6
 MIN_PASS = 0.1  # s; a local-search pass started with less left only builds a model it cannot solve
 # MIP gap of the snap and local-search passes: with the effort bound as a cut, the 0.2 gap lets HiGHS stop
 # at any plan within 20% of that bound, often no better than the plan the pass started from (5%: a plan
@@ -145,18 +146,19 @@ class Planner:
 
         note = ""
         shortcut_end = time.perf_counter() + (cfg.coarse_time_share + cfg.refine_time_share) * cfg.time_limit
-        tried = 0.0  # seconds spent on coarser first tries, which the long second try pays for
+        t_stage = time.perf_counter()
         for ccfg, retry in coarse_configs(cfg, formula, self.world):
+            if deadline - time.perf_counter() < MIN_PASS:
+                break
             with timing.stage("coarse"):
-                t_try = time.perf_counter()
+                ccfg = ccfg.replace(time_limit=max(0.1, min(ccfg.time_limit, deadline - time.perf_counter())))
                 coarse = Planner(ccfg, self.world, self.dynamics).plan(formula, start=x0)
-                if retry and coarse.status is PlanStatus.TIMEOUT and time.perf_counter() < deadline:
-                    # no incumbent in the short share (a loaded machine): once more with the long one
-                    longer = ccfg.replace(time_limit=max(ccfg.time_limit, COARSE_RETRY_SHARE * cfg.time_limit - tried),
-                                          max_nodes=0)  # the node limit ran out (or the share): time decides
+                now = time.perf_counter()
+                if retry and coarse.status is PlanStatus.TIMEOUT and now < deadline - MIN_PASS:
+                    # no incumbent within its nodes or share (a loaded machine): once more, time decides
+                    longer = max(ccfg.time_limit, COARSE_RETRY_END * cfg.time_limit - (now - t_stage))
+                    longer = ccfg.replace(time_limit=max(0.1, min(longer, deadline - now)), max_nodes=0)
                     coarse = Planner(longer, self.world, self.dynamics).plan(formula, start=x0)
-                elif not retry:
-                    tried += time.perf_counter() - t_try
             if not coarse.ok:
                 note = f" (coarse plan: {coarse.status.value})"
                 continue
