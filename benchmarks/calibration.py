@@ -12,6 +12,11 @@ validation split, saved in the manifest).  Reported per domain:
   10% error (set on the synthetic validation split), the error and coverage
   measured on real commands;
 * the share of errors that have confidence > 0.9;
+* ``limits``: what keeps accuracy at 90% coverage below the model's ceiling (accuracy / 0.9):
+  errors with confidence > 0.9 that Spot finds equivalent to the gold formula (exact match counts
+  them wrong), golden-dev rows whose command text occurs with two or more gold formulas (no
+  translator gets them all), and accuracy at 90% coverage scored by Spot equivalence and without
+  those rows;
 * ``cross-fit``: what a user with a small labelled set gets from
   ``evaluate --calibrate``: golden-dev split in two halves by utterance, the
   temperature and the target-error table fitted on one half and measured on the
@@ -37,6 +42,7 @@ from nl2ltl_ros.translation import Translator, TranslatorConfig  # noqa: E402
 from nl2ltl_ros.translation.calibration import (  # noqa: E402
     calibrate, confidence, expected_calibration_error, risk_coverage, threshold_for_error_rate,
 )
+from nl2ltl_ros.ltl.spot_bridge import equivalent  # noqa: E402
 from nl2ltl_ros.translation.data import load_examples  # noqa: E402
 
 DOMAINS = ("drone", "cleanup", "pick")
@@ -86,7 +92,31 @@ def measure(model_dir: Path, data: Path) -> dict:
                                                "error": 1 - sum(acc) / len(acc) if acc else None}
         out[name] = per
     out["cross-fit"] = cross_fit(examples, scores, right)
+    out["limits"] = limits(examples, results, right, [confidence(s, t) for s in scores])
     return out
+
+
+def limits(examples, results, right, conf) -> dict:
+    """Errors that no ranking of the confidence can drop: Spot-equivalent answers, commands whose
+    text has several gold formulas in golden-dev."""
+    from collections import Counter, defaultdict
+
+    text = [" ".join(e.natural.lower().split()) for e in examples]
+    golds = defaultdict(Counter)
+    for t, e in zip(text, examples):
+        golds[t][e.formula] += 1
+    multi = [len(golds[t]) > 1 for t in text]
+    same = [ok or (r.formula is not None and bool(equivalent(r.formula, e.formula)))
+            for ok, r, e in zip(right, results, examples)]
+    confident = [i for i, (c, ok) in enumerate(zip(conf, right)) if not ok and c > 0.9]
+    single = [i for i, m in enumerate(multi) if not m]
+    return {"ceiling": min(1.0, sum(right) / len(right) / 0.9), "confident_errors": len(confident),
+            "confident_errors_equivalent": sum(same[i] for i in confident),
+            "confident_errors_multi_gold": sum(multi[i] for i in confident),
+            "multi_gold_rows": sum(multi), "exact_at_best": sum(c.most_common(1)[0][1] for c in golds.values()) / len(text),
+            "semantic": sum(same) / len(same), "acc_at_90_coverage_semantic": accuracy_at_coverage(conf, same, 0.9),
+            "acc_at_90_coverage_single_gold": accuracy_at_coverage([conf[i] for i in single],
+                                                                    [right[i] for i in single], 0.9)}
 
 
 def cross_fit(examples, scores, right) -> dict:
@@ -166,6 +196,16 @@ def markdown(results: dict) -> str:
             lines.append(f"| {d} ({r['n']}, exact {100 * r['accuracy']:.1f}) | {label} | {temp} | {100 * x['ece']:.1f} "
                          f"| {100 * x['acc_at_90_coverage']:.1f} | {100 * x['errors_above_0.9']:.0f}% "
                          f"| {cell(0.05)} | {cell(0.1)} |")
+    lines += ["", "What limits accuracy at 90% coverage (calibrated confidence):", "",
+              "| domain | acc. at 90% coverage | ceiling (exact / 0.9) | errors with conf > 0.9 | of them Spot-equivalent "
+              "| of them on a text with 2+ gold formulas | rows with 2+ gold formulas (best exact) "
+              "| acc. at 90%, Spot-scored | acc. at 90%, without those rows |", "|---|---|---|---|---|---|---|---|---|"]
+    for d, r in results.items():
+        x = r["limits"]
+        lines.append(f"| {d} | {100 * r['calibrated']['acc_at_90_coverage']:.1f} | {100 * x['ceiling']:.1f} "
+                     f"| {x['confident_errors']} | {x['confident_errors_equivalent']} | {x['confident_errors_multi_gold']} "
+                     f"| {x['multi_gold_rows']} ({100 * x['exact_at_best']:.1f}) | {100 * x['acc_at_90_coverage_semantic']:.1f} "
+                     f"| {100 * x['acc_at_90_coverage_single_gold']:.1f} |")
     return "\n".join(lines) + "\n"
 
 
