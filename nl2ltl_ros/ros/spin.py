@@ -105,5 +105,4 @@ def _run_node(factory: Callable[[], Node], name: str, args: Optional[list], num_
         return 0
     finally:
         sigint.stopping()
-        if rclpy.ok():
-            rclpy.shutdown()
+        rclpy.try_shutdown()  # also uninstalls rclpy's signal handlers when its signal thread shut the context
