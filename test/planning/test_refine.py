@@ -47,7 +47,7 @@ def test_coarse_to_fine_plans_are_verified_and_near_the_optimum(text):
     world = corridor()
     cfg = small_config(horizon=24, dt=0.5, max_improving_solutions=0, mip_gap=0.0, coarse_factor=4)
     fast = Planner(cfg, world).plan(text)
-    exact = Planner(cfg.replace(coarse_factor=0), world).plan(text)
+    exact = Planner(cfg.replace(coarse_factor=0, time_limit=120.0), world).plan(text)  # proof: slow at load 8+
     assert exact.status is PlanStatus.OPTIMAL, exact.reason
     assert fast.ok and fast.verified and "coarse-to-fine" in fast.reason, fast.reason
     # it solves a restriction of the same MILP: never better than the optimum, and close to it here
