@@ -115,11 +115,13 @@ class Realiser:
     # --- words for one AP ---------------------------------------------------
     def np(self, name: str) -> str:
         ap = self.domain.ap(name)
-        # set complements: "not red" said by the other colours or by excepting red (FirstChoice
-        # picks False: back-translation keeps the domain's own words)
-        if name in self.complements and (self.listed or self.choose.pick((False, True))):
+        # set complements: "not red" said by the other colours (4 in 9) or by excepting red (2 in
+        # 9; FirstChoice picks False: back-translation keeps the domain's own words).  Naming the
+        # kept colours is the form a model learns slowest (the one left out decides): at 1 in 4
+        # the pick model got 50% of a fresh seed's listed commands, 99% of the excepted ones
+        if name in self.complements and (self.listed or self.choose.pick((False, True, True))):
             return cx.say_complement(self.complements[name], self.choose,
-                                     listed=self.listed or self.choose.pick((True, False)))
+                                     listed=self.listed or self.choose.pick((True, True, False)))
         if name in self.universes and self.choose.pick((False, False, True)):
             return cx.say_universe(*self.universes[name], self.choose, self.name_values)
         options = ap.descriptions
