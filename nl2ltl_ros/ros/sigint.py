@@ -1,26 +1,30 @@
-"""Ctrl-C in a node process: held while it starts, once while it runs, ignored while it stops.
+"""Ctrl-C in a node process: held while it imports, a clean stop while it builds or runs, once.
 
-A node executable spends its first 0.5-10 s loading (rclpy, numpy, the MILP stack, torch and a
-model).  Python's default SIGINT handling raises KeyboardInterrupt wherever that load is, and
-some loaders turn it into another error: numpy's C-extension import reports an ImportError
-("PyCapsule_Import could not import module datetime").  The node then left with a traceback and
-exit code 1, which ``bringup --processes`` read as an unclean shutdown whenever it was stopped
-soon after it had started or restarted a child (2 of 40 planner_node starts interrupted at a
-random time in its first 1.2 s, at load 8).  So in a node process (:func:`node_process`) SIGINT
-is *held* from the first import of ``nl2ltl_ros.ros`` until the node is built:
+A node executable spends its first seconds loading (rclpy, numpy, the MILP stack, torch and a
+model: 40 s for translator_node at load 7).  Python's default SIGINT handling raises
+KeyboardInterrupt wherever that load is, and some loaders turn it into another error: numpy's
+C-extension import reports an ImportError ("PyCapsule_Import could not import module datetime"),
+Python's own start-up a "Fatal Python error: init_import_site".  The node then left with a
+traceback and exit code 1, which ``bringup --processes`` read as an unclean shutdown when it was
+stopped soon after it had started or restarted a child (2-4 of 40 planner_node starts interrupted
+at a random time in their first 1.5 s, at load 8).  In a node process (:func:`node_process`) a
+handler installed at the first import of ``nl2ltl_ros.ros`` decides by phase:
 
-* a SIGINT while held is remembered (:func:`stop_requested`); ``spin.run_node`` checks it after
-  ``rclpy.init`` and after building the node, and then exits 0 (a clean stop) without spinning;
-* :func:`go_live`, just before spinning, makes the next SIGINT raise KeyboardInterrupt as usual
-  (rclpy's handler, which ``rclpy.init`` put in front of this one, wakes the executor first);
-* :func:`stopping`: every later SIGINT is ignored, the node is already stopping (a terminal's
-  Ctrl-C reaches the bringup and its children, then the bringup forwards one more).
+* *held* (module imports, ``rclpy.init``): the SIGINT is only remembered; ``spin.run_node`` sees
+  it (:func:`start_building`) and exits 0 before building the node;
+* *building* (the node's constructor, where the model and the MILP stack load): KeyboardInterrupt
+  at once, so a long load is not waited for, and whatever error the interrupted load raises,
+  ``run_node`` exits 0 (:func:`stop_requested`);
+* *live* (spinning): KeyboardInterrupt, as usual (rclpy's handler, which ``rclpy.init`` put in
+  front of this one, wakes the executor first);
+* *stopping*: after the first, every SIGINT is ignored: the node is already on its way out (a
+  terminal's Ctrl-C reaches the bringup and its children, then the bringup forwards one more).
 
-The window before this module runs (Python's start-up, ``site`` and ``.pth`` files: a SIGINT there
-exits 1 too) is closed by the supervisor, which starts its children with SIGINT blocked.
-SIGTERM and SIGKILL are untouched.  In any other process (tests, ``nl2ltl-ros``) nothing is
-installed and the functions below are no-ops.  This module imports nothing heavy: it must run
-before rclpy and numpy load.
+Python's start-up before this module runs (``site``, ``.pth`` files) is covered by the
+supervisor, which starts its children with SIGINT blocked: this module unblocks it.  SIGTERM and
+SIGKILL are untouched.  In any other process (tests, ``nl2ltl-ros``) nothing is installed and the
+functions below are no-ops.  This module imports nothing heavy: it must run before rclpy and
+numpy load.
 """
 
 from __future__ import annotations
@@ -32,7 +36,7 @@ import threading
 from typing import Optional, Sequence
 
 NODES = frozenset({"translator_node", "planner_node", "sim_node", "monitor_node"})
-HELD, LIVE, STOPPING = "held", "live", "stopping"
+HELD, BUILDING, LIVE, STOPPING = "held", "building", "live", "stopping"
 
 
 class _Gate:
@@ -44,10 +48,11 @@ _gate = _Gate()
 
 
 def _handler(signum, frame) -> None:
-    if _gate.state == LIVE:
+    interrupt = _gate.state in (BUILDING, LIVE)
+    _gate.requested = True  # held: remembered; stopping: already on its way out
+    if interrupt:
         _gate.state = STOPPING
         raise KeyboardInterrupt
-    _gate.requested = True  # held: remembered; stopping: already on its way out
 
 
 def node_process(orig_argv: Optional[Sequence[str]] = None, argv0: Optional[str] = None) -> bool:
@@ -75,16 +80,25 @@ def hold_in_node_process() -> bool:
 
 
 def stop_requested() -> bool:
-    """A SIGINT came while the node was starting."""
+    """A SIGINT came (in a node process)."""
+    return _gate.requested
+
+
+def start_building() -> bool:
+    """Imports and ``rclpy.init`` are done: from now on a SIGINT interrupts.  True if one came
+    while held: the node must not be built."""
+    if _gate.state == HELD:
+        _gate.state = BUILDING  # first: a SIGINT from here on raises in _handler, none is lost
+        if _gate.requested:
+            _gate.state = STOPPING
     return _gate.requested
 
 
 def go_live() -> None:
-    """Start-up is over: the next SIGINT raises KeyboardInterrupt; one that came while held
-    raises it now.  Call it inside the ``try`` that catches KeyboardInterrupt."""
-    if _gate.state != HELD:
-        return
-    _gate.state = LIVE  # first: a SIGINT from here on raises in _handler, none is lost
+    """The node is built and about to spin: raises KeyboardInterrupt if a SIGINT came (one a
+    constructor swallowed, say).  Call it inside the ``try`` that catches KeyboardInterrupt."""
+    if _gate.state in (HELD, BUILDING):
+        _gate.state = LIVE
     if _gate.requested:
         _gate.state = STOPPING
         raise KeyboardInterrupt

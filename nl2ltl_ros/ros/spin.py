@@ -5,8 +5,8 @@
     def main(args=None) -> int:
         return run_node(PlannerNode, "planner_node", args)
 
-Exit codes: 0 after Ctrl-C/shutdown (also a Ctrl-C while the node starts: it is held
-until the node is built, see :mod:`.sigint`), 2 for invalid parameters (``ConfigError``:
+Exit codes: 0 after Ctrl-C/shutdown (also a Ctrl-C while the node starts, whatever error the
+interrupted load raises, see :mod:`.sigint`), 2 for invalid parameters (``ConfigError``:
 one line naming the parameter and its range, no traceback), 1 when the node
 cannot start for another reason (``StartError`` or any exception: one line).
 """
@@ -39,7 +39,7 @@ def spin_until_shutdown(node: Node, *, num_threads: int = 2) -> int:
     planner_node stops at load 8): that is a stop, not a crash."""
     executor = None
     try:
-        if sigint.stop_requested() or not node.context.ok():  # Ctrl-C while the node was built
+        if sigint.stop_requested() or not node.context.ok():  # Ctrl-C as the node was built
             return 0
         executor = MultiThreadedExecutor(num_threads=num_threads, context=node.context)
         executor.add_node(node)
@@ -88,7 +88,7 @@ def _run_node(factory: Callable[[], Node], name: str, args: Optional[list], num_
     except Exception as e:  # noqa: BLE001 - a malformed --ros-args: rcl's message, one line
         return _fail(name, f"invalid ROS arguments: {str(e).splitlines()[0]}", 2)
     try:
-        if sigint.stop_requested():  # Ctrl-C while loading: stop before building the node
+        if sigint.start_building():  # Ctrl-C while importing: stop before building the node
             return 0
         try:
             node = factory()

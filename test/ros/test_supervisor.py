@@ -31,6 +31,7 @@ def interrupted_load(what):
     try:
         os.kill(os.getpid(), signal.SIGINT)
         time.sleep(0.5)
+        print("loaded", flush=True)
     except BaseException as e:
         raise what("the load was interrupted") from e
 """
@@ -70,7 +71,7 @@ def test_a_node_interrupted_while_it_is_built_exits_0_without_spinning():
     """)
     assert out.returncode == 0, out.stderr[-3000:]
     assert "cannot start" not in out.stderr and "Traceback" not in out.stderr, out.stderr[-3000:]
-    assert "spinning" not in out.stdout
+    assert "loaded" not in out.stdout and "spinning" not in out.stdout  # the load was cut short
 
 
 @pytest.mark.timeout(300)
@@ -82,7 +83,11 @@ def test_a_ctrl_c_that_invalidates_the_context_before_the_executor_exists_is_a_s
             def __init__(self):
                 super().__init__("probe_node")
                 self.create_timer(0.05, lambda: print("spinning", flush=True))
-                os.kill(os.getpid(), signal.SIGINT)  # as the node is done: rclpy's thread shuts the context
+                try:  # as the node is done: rclpy's thread shuts the context down
+                    os.kill(os.getpid(), signal.SIGINT)
+                    time.sleep(0.5)
+                except KeyboardInterrupt:
+                    pass  # a library that swallows it
                 end = time.monotonic() + 60
                 while self.context.ok() and time.monotonic() < end:
                     time.sleep(0.01)
