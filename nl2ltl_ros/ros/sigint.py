@@ -1,24 +1,24 @@
-"""Ctrl-C in a node process: held while it imports, a clean stop while it builds or runs, once.
+"""Ctrl-C in a node process: leave at once while it starts, stop cleanly while it runs, once.
 
 A node executable spends its first seconds loading (rclpy, numpy, the MILP stack, torch and a
 model: 40 s for translator_node at load 7).  Python's default SIGINT handling raises
-KeyboardInterrupt wherever that load is, and some loaders turn it into another error: numpy's
-C-extension import reports an ImportError ("PyCapsule_Import could not import module datetime"),
-Python's own start-up a "Fatal Python error: init_import_site".  The node then left with a
-traceback and exit code 1, which ``bringup --processes`` read as an unclean shutdown when it was
-stopped soon after it had started or restarted a child (2-4 of 40 planner_node starts interrupted
-at a random time in their first 1.5 s, at load 8).  In a node process (:func:`node_process`) a
-handler installed at the first import of ``nl2ltl_ros.ros`` decides by phase:
+KeyboardInterrupt wherever that load is, and loaders do not all survive it: numpy's C-extension
+import turns it into an ImportError ("PyCapsule_Import could not import module datetime", exit
+1), Python's own start-up into "Fatal Python error: init_import_site" (exit 1), torch's import
+aborts (SIGABRT).  ``bringup --processes`` read those as an unclean shutdown when it was stopped
+soon after it had started or restarted a child (2-4 of 40 planner_node starts interrupted at a
+random time in their first 1.5 s, at load 8; 2 of 30 translator_node starts aborted).  In a node
+process (:func:`node_process`) a handler installed at the first import of ``nl2ltl_ros.ros``
+decides by phase:
 
-* *held* (module imports, ``rclpy.init``): the SIGINT is only remembered; ``spin.run_node`` sees
-  it (:func:`start_building`) and exits 0 before building the node;
-* *building* (the node's constructor, where the model and the MILP stack load): KeyboardInterrupt
-  at once, so a long load is not waited for, and whatever error the interrupted load raises,
-  ``run_node`` exits 0 (:func:`stop_requested`);
-* *live* (spinning): KeyboardInterrupt, as usual (rclpy's handler, which ``rclpy.init`` put in
-  front of this one, wakes the executor first);
-* *stopping*: after the first, every SIGINT is ignored: the node is already on its way out (a
-  terminal's Ctrl-C reaches the bringup and its children, then the bringup forwards one more).
+* *starting* (imports, ``rclpy.init``, the node's constructor): the process leaves at once with
+  ``os._exit(0)``.  Nothing has been published and nothing needs saving; an interrupted load may
+  not be able to unwind, and waiting for the load to end took 46 s;
+* *live* (:func:`go_live`, spinning): KeyboardInterrupt, as usual (rclpy's handler, which
+  ``rclpy.init`` put in front of this one, wakes the executor first), and ``spin.run_node``
+  destroys the node and shuts rclpy down;
+* *stopping* (:func:`stopping`): after the first, every SIGINT is ignored: the node is on its way
+  out (a terminal's Ctrl-C reaches the bringup and its children, then the bringup forwards one more).
 
 Python's start-up before this module runs (``site``, ``.pth`` files) is covered by the
 supervisor, which starts its children with SIGINT blocked: this module unblocks it.  SIGTERM and
@@ -36,7 +36,7 @@ import threading
 from typing import Optional, Sequence
 
 NODES = frozenset({"translator_node", "planner_node", "sim_node", "monitor_node"})
-HELD, BUILDING, LIVE, STOPPING = "held", "building", "live", "stopping"
+STARTING, LIVE, STOPPING = "starting", "live", "stopping"
 
 
 class _Gate:
@@ -48,9 +48,15 @@ _gate = _Gate()
 
 
 def _handler(signum, frame) -> None:
-    interrupt = _gate.state in (BUILDING, LIVE)
-    _gate.requested = True  # held: remembered; stopping: already on its way out
-    if interrupt:
+    _gate.requested = True
+    if _gate.state == STARTING:
+        try:
+            sys.stdout.flush()
+            sys.stderr.flush()
+        except Exception:  # noqa: BLE001 - e.g. interrupted inside a write: leave anyway
+            pass
+        os._exit(0)
+    if _gate.state == LIVE:
         _gate.state = STOPPING
         raise KeyboardInterrupt
 
@@ -67,16 +73,16 @@ def node_process(orig_argv: Optional[Sequence[str]] = None, argv0: Optional[str]
 
 
 def hold_in_node_process() -> bool:
-    """Hold SIGINT if this is a node process (main thread only; an inherited SIG_IGN, e.g. a
-    background job of a script, is kept); whether it is held.  A supervisor starts its children
-    with SIGINT blocked (``supervisor.Supervisor``), so that a Ctrl-C during Python's own start-up
-    waits in the kernel: it is unblocked here, once the handler can take it."""
+    """Install the handler if this is a node process (main thread only; an inherited SIG_IGN, e.g.
+    a background job of a script, is kept); whether it is installed.  A supervisor starts its
+    children with SIGINT blocked (``supervisor.Supervisor``), so that a Ctrl-C during Python's own
+    start-up waits in the kernel: it is unblocked here, once the handler can take it."""
     if (_gate.state is None and node_process() and threading.current_thread() is threading.main_thread()
             and signal.getsignal(signal.SIGINT) is not signal.SIG_IGN):
         signal.signal(signal.SIGINT, _handler)
-        _gate.state = HELD
-        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})  # a pending one is held now
-    return _gate.state == HELD
+        _gate.state = STARTING
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})  # a pending one: leave now
+    return _gate.state is not None
 
 
 def stop_requested() -> bool:
@@ -84,24 +90,11 @@ def stop_requested() -> bool:
     return _gate.requested
 
 
-def start_building() -> bool:
-    """Imports and ``rclpy.init`` are done: from now on a SIGINT interrupts.  True if one came
-    while held: the node must not be built."""
-    if _gate.state == HELD:
-        _gate.state = BUILDING  # first: a SIGINT from here on raises in _handler, none is lost
-        if _gate.requested:
-            _gate.state = STOPPING
-    return _gate.requested
-
-
 def go_live() -> None:
-    """The node is built and about to spin: raises KeyboardInterrupt if a SIGINT came (one a
-    constructor swallowed, say).  Call it inside the ``try`` that catches KeyboardInterrupt."""
-    if _gate.state in (HELD, BUILDING):
+    """The node is built and about to spin: from now on the first SIGINT raises KeyboardInterrupt.
+    Call it inside the ``try`` that catches KeyboardInterrupt."""
+    if _gate.state == STARTING:
         _gate.state = LIVE
-    if _gate.requested:
-        _gate.state = STOPPING
-        raise KeyboardInterrupt
 
 
 def stopping() -> None:

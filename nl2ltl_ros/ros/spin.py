@@ -5,8 +5,8 @@
     def main(args=None) -> int:
         return run_node(PlannerNode, "planner_node", args)
 
-Exit codes: 0 after Ctrl-C/shutdown (also a Ctrl-C while the node starts, whatever error the
-interrupted load raises, see :mod:`.sigint`), 2 for invalid parameters (``ConfigError``:
+Exit codes: 0 after Ctrl-C/shutdown (a node process interrupted while it starts leaves at once
+with 0, see :mod:`.sigint`), 2 for invalid parameters (``ConfigError``:
 one line naming the parameter and its range, no traceback), 1 when the node
 cannot start for another reason (``StartError`` or any exception: one line).
 """
@@ -35,15 +35,16 @@ def spin_until_shutdown(node: Node, *, num_threads: int = 2) -> int:
     group stays off the subscription thread), then destroy it; returns exit code 0.
 
     A Ctrl-C shuts the context down from rclpy's own signal thread, whatever the Python handler
-    does, so building the executor can fail with "the given context is not valid" (seen 1 in 60
-    planner_node stops at load 8): that is a stop, not a crash."""
+    does, so building the executor can fail with "the given context is not valid" (seen once in 60
+    planner_node stops at load 8; a node process now leaves at once before go_live, so this
+    remains for nodes run without :mod:`.sigint`): that is a stop, not a crash."""
     executor = None
     try:
         if sigint.stop_requested() or not node.context.ok():  # Ctrl-C as the node was built
             return 0
         executor = MultiThreadedExecutor(num_threads=num_threads, context=node.context)
         executor.add_node(node)
-        sigint.go_live()  # raises KeyboardInterrupt if a Ctrl-C came while the node was starting
+        sigint.go_live()  # from here a Ctrl-C is a KeyboardInterrupt (before: the process left at once)
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
@@ -83,13 +84,11 @@ def run_node(factory: Callable[[], Node], name: str, args: Optional[list] = None
 def _run_node(factory: Callable[[], Node], name: str, args: Optional[list], num_threads: int) -> int:
     try:
         rclpy.init(args=args)
-    except KeyboardInterrupt:  # not a node process (SIGINT not held): Ctrl-C while starting
+    except KeyboardInterrupt:  # not a node process (no sigint handler): Ctrl-C while starting
         return 0
     except Exception as e:  # noqa: BLE001 - a malformed --ros-args: rcl's message, one line
         return _fail(name, f"invalid ROS arguments: {str(e).splitlines()[0]}", 2)
     try:
-        if sigint.start_building():  # Ctrl-C while importing: stop before building the node
-            return 0
         try:
             node = factory()
         except ConfigError as e:
