@@ -10,7 +10,7 @@ Stages, each a method and each timed in :class:`~.results.Timing`:
    schedule; with obstacles a second, finer coarse plan when the first fails), else the full lasso MILP
    (:mod:`.encoding`) for each allowed loop kind, within what is left of ``time_limit``;
    it ends in one :class:`~.solve.SolveOutcome`;
-5. ``_finish`` (:mod:`.certify`): the outcome's status, independent verification
+5. :func:`.certify.finish`: the outcome's status, independent verification
    (:mod:`.verify`) and the certified gap.  A plan that fails verification is returned as
    ERROR with the violations, never as a success.
 
@@ -28,7 +28,7 @@ import numpy as np
 from ..ltl.ast import Formula, atoms
 from ..ltl.errors import LTLSyntaxError
 from ..ltl.infix import parse_infix, print_infix
-from .certify import Attempt as _Attempt, certify, finish, lower_bound
+from .certify import Attempt, certify, finish, lower_bound
 from .config import PlannerConfig
 from .dynamics import DOUBLE_INTEGRATOR, POS, VEL, start_state
 from .precheck import unsatisfiable_reason
@@ -97,7 +97,7 @@ class Planner:
         if proof:
             return result(PlanStatus.INFEASIBLE, proof)
         attempt = self._search(formula, cfg, x0, t_call + cfg.time_limit, timing)
-        return self._finish(formula, cfg, x0, attempt, timing, result, t_call)
+        return finish(formula, self.world, self.dynamics, cfg, x0, attempt, timing, result, t_call)
 
     # -- stages -----------------------------------------------------------------------------
     def _parse(self, formula: Union[Formula, str]) -> tuple[Formula, str]:
@@ -140,7 +140,7 @@ class Planner:
         return x0
 
     def _search(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, deadline: float,
-                timing: Timing) -> _Attempt:
+                timing: Timing) -> Attempt:
         """Coarse-to-fine first (any failure falls through), then the full MILP per loop kind."""
         from .solve import Outcome
 
@@ -167,10 +167,10 @@ class Planner:
             share = min(deadline, max(shortcut_end, time.perf_counter() + 0.5 * cfg.refine_time_share * cfg.time_limit))
             best = self._seed(formula, cfg, x0, hover, coarse, share, timing)
             if best is not None:
-                return _Attempt(self._improve(formula, cfg, x0, hover, best, share, timing), hover, refined=True)
+                return Attempt(self._improve(formula, cfg, x0, hover, best, share, timing), hover, refined=True)
             out = self._solve(formula, cfg, x0, hover, share, timing, coarse)
             if out.outcome in (Outcome.OPTIMAL, Outcome.FEASIBLE, Outcome.BUILD_FAILED):
-                return _Attempt(out, hover, refined=out.outcome is not Outcome.BUILD_FAILED)
+                return Attempt(out, hover, refined=out.outcome is not Outcome.BUILD_FAILED)
             note = f" (the coarse-to-fine shortcut found none: {out.outcome.value})"
             break
         loops = {"auto": (True, False), "hover": (True,), "free": (False,)}[cfg.loop]
@@ -178,7 +178,7 @@ class Planner:
             out = self._solve(formula, cfg, x0, hover, deadline, timing)
             if out.outcome is not Outcome.INFEASIBLE:
                 break
-        return _Attempt(out, hover, note=note)
+        return Attempt(out, hover, note=note)
 
     def _seed(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, coarse: PlanResult,
               deadline: float, timing: Timing):
@@ -223,7 +223,8 @@ class Planner:
         return best
 
     def _certified(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, out) -> bool:
-        return certify(out.objective, self._lower_bound(formula, cfg, x0, hover, out), cfg)[0] is PlanStatus.OPTIMAL
+        lb = lower_bound(formula, self.world, cfg, x0, hover, out)
+        return certify(out.objective, lb, cfg)[0] is PlanStatus.OPTIMAL
 
     def _solve(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, deadline: float,
                timing: Timing, coarse: Optional[PlanResult] = None, width: Optional[int] = None):
@@ -256,11 +257,3 @@ class Planner:
         if coarse is not None:
             out.dual_bound = math.nan  # a bound of the restricted model, not of the problem
         return out
-
-    def _finish(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, attempt: _Attempt, timing: Timing,
-                result, t_call: float) -> PlanResult:
-        """Status from the outcome, verification, certified gap (:func:`~.certify.finish`)."""
-        return finish(formula, self.world, self.dynamics, cfg, x0, attempt, timing, result, t_call)
-
-    def _lower_bound(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, out) -> float:
-        return lower_bound(formula, self.world, cfg, x0, hover, out)

@@ -170,14 +170,10 @@ def load_warm_start(model_dir, domain: str, labels: str, words):
     if manifest.labels != labels:
         raise ValueError(f"init_from {p} writes {manifest.labels!r} labels, not {labels!r} (set --labels "
                          f"{manifest.labels} or train from the base model)")
+    model, tokenizer = load_seq2seq(str(p))  # safetensors only, no remote code; ModelLoadError when broken
     try:
-        from transformers import AutoModelForSeq2SeqLM, AutoTokenizer
-
-        with quiet_transformers():
-            tokenizer = AutoTokenizer.from_pretrained(p, trust_remote_code=False)
-            model = AutoModelForSeq2SeqLM.from_pretrained(p, use_safetensors=True, trust_remote_code=False)
         codec = codec_from_dict(manifest.codec, tokenizer)
-    except Exception as e:  # noqa: BLE001 - one clear error for every broken folder
+    except Exception as e:  # noqa: BLE001 - a manifest whose codec does not load is a broken folder
         raise ModelLoadError(f"cannot load the warm-start model in {p}: {type(e).__name__}: {e}") from e
     if manifest.codec.get("kind") == "word":
         known = set(codec.words())

@@ -131,9 +131,9 @@ def _budget(cfg: TrainConfig, n_train: int, warm: bool = False) -> Budget:
         auto = auto_budget(n_train, cfg.batch_size)
         if not warm:
             return auto
-        ceiling = max(10, round(cfg.warm_steps_scale * auto.ceiling))
-        return Budget(floor=max(1, ceiling // 3), ceiling=ceiling, eval_every=max(5, ceiling // 20))
-    total = cfg.max_steps or math.ceil(math.ceil(n_train / cfg.batch_size) * cfg.epochs)
+        total = max(10, round(cfg.warm_steps_scale * auto.ceiling))
+    else:
+        total = cfg.max_steps or math.ceil(math.ceil(n_train / cfg.batch_size) * cfg.epochs)
     return Budget(floor=max(1, total // 3), ceiling=total, eval_every=max(5, total // 20))
 
 
