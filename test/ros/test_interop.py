@@ -57,26 +57,34 @@ def test_two_namespaced_robots_each_plan_with_their_own_params_file(session_fact
 
 @pytest.mark.timeout(400)
 def test_planner_process_survives_a_latched_bad_sample_and_a_restart(tmp_path):
+    """A latched sample the planner cannot read is answered as an error, and the planner keeps planning;
+    a planner restarted after kill -9 gets the (again) latched bad sample first and survives it too.
+
+    Each planner process meets a participant of its own: with Fast DDS's shared-memory transport a
+    peer of a process killed with SIGKILL can keep writing into the dead process's port, and so never
+    reach the process that takes the port over (eProsima/Fast-DDS#5469, open upstream).  What this
+    test is about is the planner, not that transport bug, which CI once hit here (the restarted
+    planner heard nothing for 120 s)."""
     pp = _wildcard_params(tmp_path / "p.yaml", horizon=10, time_limit=30.0)
     bad = ('{"id":"bad1","command":"c","status":"ok","ltl":"F \\ud800","canonical":"","confidence":1,'
            '"candidates":[],"model":"","latency_ms":0,"error":null}')
-    with Session(nodes=()) as s:
-        pub = s.client.create_publisher(String, "ltl", latched_qos())
-        pub.publish(String(data=bad))  # latched: every planner that starts gets it first
-        for attempt in range(2):  # the second is the restart after kill -9
+    for attempt in range(2):  # the second is the restart after kill -9
+        with Session(nodes=()) as s:
+            pub = s.client.create_publisher(String, "ltl", latched_qos())
+            pub.publish(String(data=bad))  # latched: the planner that starts gets it first
             log = open(tmp_path / f"planner-{attempt}.log", "w+")
             proc = subprocess.Popen(node_command("planner_node", str(pp)), stdout=log, stderr=subprocess.STDOUT)
             try:
-                assert wait_until(lambda: s.client.answers.get("bad1")
-                                  and s.client.answers["bad1"].status_count > attempt,
-                                  2 * WAIT_S), open(log.name).read()[-2000:]
+                heard = wait_until(lambda: s.client.answers.get("bad1") and s.client.answers["bad1"].status, 2 * WAIT_S)
+                assert heard, (f"ltl subscribers seen {pub.get_subscription_count()}, plan_status publishers seen "
+                               f"{s.client.count_publishers('plan_status')}\n" + open(log.name).read()[-2000:])
                 assert "surrogate" in s.client.answers["bad1"].status["reason"]
                 assert proc.poll() is None, "the planner died on the latched sample"
                 ident = f"good{attempt}"
                 pub.publish(String(data=json.dumps(translation_payload(ident, "F(blue_room)"))))
                 assert wait_until(lambda: s.client.answers.get(ident) and s.client.answers[ident].status)
                 assert s.client.answers[ident].status["status"] in ("optimal", "feasible")
-                pub.publish(String(data=bad))  # the bad sample is the latched one again
+                pub.publish(String(data=bad))  # the bad sample is the latched one again when it is killed
             finally:
                 proc.send_signal(signal.SIGKILL)
                 proc.wait(WAIT_S)
