@@ -75,11 +75,24 @@ def lower_bound(formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarr
     Both bound the problem the plan solves: with ``loop: auto`` that is the hover problem when
     the plan hovers (hover is tried first), else the free-loop one."""
     lb = out.dual_bound if math.isfinite(out.dual_bound) else 0.0
-    if not np.any(x0[6:9]):
-        from .bounds import effort_lower_bound
-
-        lb = max(lb, effort_lower_bound(formula, world, x0[:3], cfg.horizon, cfg.dt, hover=hover))
+    lb = max(lb, np.nan_to_num(effort_bound(formula, world, cfg, x0, hover)))
     return lb if lb > 0 else math.nan
+
+
+def effort_bound(formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarray, hover: bool) -> float:
+    """The geometric effort bound (:func:`~.bounds.effort_lower_bound`) from a start at rest, else NaN."""
+    if np.any(x0[6:9]):
+        return math.nan
+    from .bounds import effort_lower_bound
+
+    lb = effort_lower_bound(formula, world, x0[:3], cfg.horizon, cfg.dt, hover=hover)
+    return lb if lb > 0 else math.nan
+
+
+def certified_target(lb: float, cfg: PlannerConfig) -> float:
+    """The objective at and below which :func:`certify` calls a plan OPTIMAL (NaN without a bound): a
+    restricted pass may stop at the first plan this good."""
+    return lb * (1 + cfg.mip_gap) * (1 - 1e-9) if lb > 0 else math.nan
 
 
 def certify(objective: float, lb: float, cfg: PlannerConfig) -> tuple[PlanStatus, str]:

@@ -28,7 +28,7 @@ import numpy as np
 from ..ltl.ast import Formula, atoms
 from ..ltl.errors import LTLSyntaxError
 from ..ltl.infix import parse_infix, print_infix
-from .certify import Attempt, certify, finish, lower_bound
+from .certify import Attempt, certified_target, effort_bound, finish
 from .config import PlannerConfig
 from .dynamics import DOUBLE_INTEGRATOR, POS, VEL, start_state
 from .precheck import unsatisfiable_reason
@@ -165,10 +165,12 @@ class Planner:
             hover = coarse.loop_index == ccfg.horizon - 1
             # the fine passes get their share, and what the coarse plan left of its own, but at least half
             share = min(deadline, max(shortcut_end, time.perf_counter() + 0.5 * cfg.refine_time_share * cfg.time_limit))
-            best = self._seed(formula, cfg, x0, hover, coarse, share, timing)
+            target = certified_target(effort_bound(formula, self.world, cfg, x0, hover), cfg)
+            best = self._seed(formula, cfg, x0, hover, coarse, share, timing, target)
             if best is not None:
-                return Attempt(self._improve(formula, cfg, x0, hover, best, share, timing), hover, refined=True)
-            out = self._solve(formula, cfg, x0, hover, share, timing, coarse)
+                return Attempt(self._improve(formula, cfg, x0, hover, best, share, timing, target), hover,
+                               refined=True)
+            out = self._solve(formula, cfg, x0, hover, share, timing, coarse, target=target)
             if out.outcome in (Outcome.OPTIMAL, Outcome.FEASIBLE, Outcome.BUILD_FAILED):
                 return Attempt(out, hover, refined=out.outcome is not Outcome.BUILD_FAILED)
             note = f" (the coarse-to-fine shortcut found none: {out.outcome.value})"
@@ -181,7 +183,7 @@ class Planner:
         return Attempt(out, hover, note=note)
 
     def _seed(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, coarse: PlanResult,
-              deadline: float, timing: Timing):
+              deadline: float, timing: Timing, target: float):
         """The best fine plan near ``coarse`` that costs almost no search, or None: the coarse plan
         resampled to the fine steps (:func:`~.refine.resample`, kept when the fine verifier accepts
         it), then the fine MILP held to that plan's schedule step by step (window 0), which
@@ -200,35 +202,34 @@ class Planner:
         seed = SolveOutcome(Outcome.FEASIBLE, "the coarse plan, resampled", 0.0, states.T.copy(), inputs.T.copy(),
                             lam, float(np.abs(inputs).sum() * cfg.dt), sizes=dict(num_binaries=coarse.num_binaries,
                             num_variables=coarse.num_variables, num_constraints=coarse.num_constraints))
-        snap = self._solve(formula, cfg, x0, hover, deadline, timing, as_plan(seed, cfg), width=0)
+        snap = self._solve(formula, cfg, x0, hover, deadline, timing, as_plan(seed, cfg), width=0, target=target)
         if snap.outcome in (Outcome.OPTIMAL, Outcome.FEASIBLE) and snap.objective < seed.objective:
             return snap
         return seed
 
     def _improve(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, best, deadline: float,
-                 timing: Timing):
+                 timing: Timing, target: float):
         """Local search: the fine MILP within ``refine_window`` steps of the best plan's schedule,
         again around each better plan, until one is certified, none is better, ``refine_passes``
         passes are done, or ``deadline``."""
         from .solve import Outcome
 
         for _ in range(cfg.refine_passes):
-            if self._certified(formula, cfg, x0, hover, best) or time.perf_counter() >= deadline - MIN_PASS:
+            if best.objective <= target or time.perf_counter() >= deadline - MIN_PASS:  # certified, or no time
                 break
             out = self._solve(formula, cfg, x0, hover, deadline, timing, as_plan(best, cfg),
-                              width=cfg.refine_window)
+                              width=cfg.refine_window, target=target)
             if out.outcome not in (Outcome.OPTIMAL, Outcome.FEASIBLE) or out.objective >= best.objective * (1 - 1e-3):
                 break
             best = out
         return best
 
-    def _certified(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, out) -> bool:
-        lb = lower_bound(formula, self.world, cfg, x0, hover, out)
-        return certify(out.objective, lb, cfg)[0] is PlanStatus.OPTIMAL
-
     def _solve(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, deadline: float,
-               timing: Timing, coarse: Optional[PlanResult] = None, width: Optional[int] = None):
-        """Build and solve one MILP (restricted to ``coarse``'s schedule when given) → SolveOutcome."""
+               timing: Timing, coarse: Optional[PlanResult] = None, width: Optional[int] = None,
+               target: float = math.nan):
+        """Build and solve one MILP (restricted to ``coarse``'s schedule when given) → SolveOutcome;
+        ``target``: the objective that certifies a plan (:func:`~.certify.certified_target`), where a
+        restricted pass stops instead of closing its own, weaker gap."""
         from .encoding import build  # casadi only from here on
         from .solve import Outcome, SolveOutcome, solve
 
@@ -252,7 +253,7 @@ class Planner:
             if coarse is not None:
                 cfg = cfg.replace(mip_gap=min(cfg.mip_gap, PASS_GAP),
                                   max_nodes=cfg.pass_max_nodes if width is not None else cfg.max_nodes)
-            out = solve(model, cfg, left)
+            out = solve(model, cfg, left, target if coarse is not None else math.nan)
         out.sizes = sizes
         if coarse is not None:
             out.dual_bound = math.nan  # a bound of the restricted model, not of the problem

@@ -46,8 +46,12 @@ class SolveOutcome:
     sizes: dict = field(default_factory=dict)  # num_binaries, num_variables, num_constraints of the model
 
 
-def solver_options(cfg: PlannerConfig, time_limit: float, solution_limit: int = 0) -> dict:
+def solver_options(cfg: PlannerConfig, time_limit: float, solution_limit: int = 0,
+                   target: float = float("nan")) -> dict:
+    """CasADi options for ``cfg.solver``; ``target``: stop at the first plan whose objective is at most
+    this (HiGHS ``objective_target``, Gurobi ``BestObjStop``; CBC has none and runs on)."""
     t = max(float(time_limit), 0.05)
+    has_target = np.isfinite(target)
     base = {"error_on_fail": False}
     if cfg.solver == "highs":
         h = {"time_limit": t, "mip_rel_gap": float(cfg.mip_gap), "output_flag": False,
@@ -56,6 +60,8 @@ def solver_options(cfg: PlannerConfig, time_limit: float, solution_limit: int = 
             h["mip_max_improving_sols"] = int(solution_limit)
         if cfg.max_nodes > 0:
             h["mip_max_nodes"] = int(cfg.max_nodes)
+        if has_target:
+            h["objective_target"] = float(target)
         base["highs"] = h
     elif cfg.solver == "cbc":
         base["cbc"] = {"MaximumSeconds": t, "AllowableFractionGap": float(cfg.mip_gap), "logLevel": 0}
@@ -65,6 +71,8 @@ def solver_options(cfg: PlannerConfig, time_limit: float, solution_limit: int = 
             g["SolutionLimit"] = int(solution_limit)
         if cfg.max_nodes > 0:
             g["NodeLimit"] = float(cfg.max_nodes)
+        if has_target:
+            g["BestObjStop"] = float(target)
         base["gurobi"] = g
     return base
 
@@ -81,12 +89,12 @@ def _load_plugin(name: str) -> None:
             _LOADED.add(name)
 
 
-def _run(model: Model, cfg: PlannerConfig, time_limit: float, solution_limit: int):
+def _run(model: Model, cfg: PlannerConfig, time_limit: float, solution_limit: int, target: float = float("nan")):
     """One solver call → (outcome, status text, stats, value getter or None)."""
     opti = model.opti
     try:
         _load_plugin(cfg.solver)
-        opti.solver(cfg.solver, solver_options(cfg, time_limit, solution_limit))
+        opti.solver(cfg.solver, solver_options(cfg, time_limit, solution_limit, target))
     except Exception as e:  # noqa: BLE001 - plugin load failures, licence errors
         return Outcome.FAILED, f"{cfg.solver} unavailable: {str(e).strip().splitlines()[-1]}", {}, None
     try:
@@ -110,7 +118,7 @@ def _run(model: Model, cfg: PlannerConfig, time_limit: float, solution_limit: in
     if low == "optimal" or (stats.get("success") and "limit" not in low) or "stopped on gap" in low \
             or low == "finished (optimal)":
         return Outcome.OPTIMAL, status, stats, value
-    if "limit" in low or "stopped on time" in low:
+    if "limit" in low or "stopped on time" in low or "target" in low:  # target: a good-enough plan
         return (Outcome.FEASIBLE, status, stats, value) if has_primal else (Outcome.TIMEOUT, status, stats, None)
     return Outcome.FAILED, f"{cfg.solver}: {status or 'unknown solver status'}", stats, None
 
@@ -130,10 +138,11 @@ def _satisfies_constraints(model: Model, value, tol: float = 1e-5) -> bool:
     return all(np.all(np.abs(z - np.round(z)) <= 1e-4) for z in ints)
 
 
-def solve(model: Model, cfg: PlannerConfig, time_limit: float) -> SolveOutcome:
-    """Solve ``model`` within ``time_limit`` seconds (never raises for solver trouble)."""
+def solve(model: Model, cfg: PlannerConfig, time_limit: float, target: float = float("nan")) -> SolveOutcome:
+    """Solve ``model`` within ``time_limit`` seconds (never raises for solver trouble); ``target``:
+    a plan this good ends the search (a plan the caller can already certify)."""
     t0 = time.perf_counter()
-    outcome, status, stats, value = _run(model, cfg, time_limit, int(cfg.max_improving_solutions))
+    outcome, status, stats, value = _run(model, cfg, time_limit, int(cfg.max_improving_solutions), target)
     bound = float(stats.get("mip_dual_bound", float("nan")) or float("nan"))
     if value is None:
         return SolveOutcome(outcome, status, time.perf_counter() - t0)

@@ -98,8 +98,8 @@ def test_local_search_never_returns_worse_than_its_seed(monkeypatch):
         seeds.append(out.objective)
         return out
 
-    def improve(self, formula, cfg, x0, hover, best, deadline, timing):
-        out = real_improve(self, formula, cfg, x0, hover, best, deadline, timing)
+    def improve(self, formula, cfg, x0, hover, best, *rest):
+        out = real_improve(self, formula, cfg, x0, hover, best, *rest)
         passes.append(out.objective)
         return out
 
