@@ -79,6 +79,14 @@ class TrainConfig:
     length_buckets: bool = False
     # score, keep and save an exponential moving average of the weights (train_average.py)
     average_weights: bool = True
+    average_horizon: float = field(default=0.2, metadata=meta(
+        "Time constant of the weight average as a share of the step ceiling", 0.01, 1.0))
+    # Regularisers against fitting the synthetic corpus' exact wording (measured in
+    # benchmarks/results/translator/seeds/).
+    label_smoothing: float = field(default=0.0, metadata=meta(
+        "Label smoothing of the training loss (0: plain cross-entropy)", 0.0, 0.5))
+    token_dropout: float = field(default=0.0, metadata=meta(
+        "Probability that a training command's input token is left out of a batch (0: off)", 0.0, 0.5))
     logging_steps: int = 25
     progress: bool = True
     # torch intra-op threads; None keeps torch's default.  On a CPU shared with
@@ -118,7 +126,8 @@ class TrainConfig:
             raise ValueError("encoder_layers and decoder_layers must be between 1 and 6 (MiniLM-L6)")
         if self.init_from is not None:
             self.init_from = Path(self.init_from)
-        for problem in range_problems(self, ("warm_steps_scale", "warm_lr_scale")):
+        for problem in range_problems(self, ("warm_steps_scale", "warm_lr_scale", "average_horizon",
+                                             "label_smoothing", "token_dropout")):
             raise ValueError(problem)
         return self
 

@@ -52,14 +52,26 @@ class TrainResult:
 
 
 class _Batches:
-    """Pads a list of encoded examples; labels padded with -100 (ignored by the loss)."""
+    """Pads a list of encoded examples; labels padded with -100 (ignored by the loss).  With
+    ``token_dropout`` each input token between the first and the last (the tokenizer's [CLS] and
+    [SEP]) is left out with that probability, a fresh draw per batch (at least one is kept); with
+    ``decoder_inputs`` (``model.prepare_decoder_input_ids_from_labels``) the batch carries the
+    decoder's inputs, which the Trainer's label smoothing needs (it takes the labels away)."""
 
-    def __init__(self, pad_id: int):
-        self.pad_id = pad_id
+    def __init__(self, pad_id: int, token_dropout: float = 0.0, seed: int = 0, decoder_inputs=None):
+        self.pad_id, self.token_dropout, self.decoder_inputs = pad_id, token_dropout, decoder_inputs
+        self.rng = random.Random(seed)
+
+    def _dropped(self, ids: list) -> list:
+        if self.token_dropout <= 0.0 or len(ids) < 4:
+            return ids
+        inner = [t for t in ids[1:-1] if self.rng.random() >= self.token_dropout]
+        return [ids[0]] + (inner or [self.rng.choice(ids[1:-1])]) + [ids[-1]]
 
     def __call__(self, items):
         import torch
 
+        items = [{**x, "input_ids": self._dropped(x["input_ids"])} for x in items] if self.token_dropout else items
         n = max(len(x["input_ids"]) for x in items)
         m = max(len(x["labels"]) for x in items)
         ids = torch.full((len(items), n), self.pad_id, dtype=torch.long)
@@ -69,7 +81,10 @@ class _Batches:
             ids[i, : len(x["input_ids"])] = torch.tensor(x["input_ids"])
             mask[i, : len(x["input_ids"])] = 1
             labels[i, : len(x["labels"])] = torch.tensor(x["labels"])
-        return {"input_ids": ids, "attention_mask": mask, "labels": labels}
+        batch = {"input_ids": ids, "attention_mask": mask, "labels": labels}
+        if self.decoder_inputs is not None:
+            batch["decoder_input_ids"] = self.decoder_inputs(labels=labels)
+        return batch
 
 
 def _time_budget_callback(max_minutes: Optional[float]):
@@ -216,7 +231,7 @@ def train(config: TrainConfig, callbacks: Sequence = ()) -> TrainResult:
         output_dir=str(scratch), per_device_train_batch_size=cfg.batch_size,
         max_steps=budget.ceiling, learning_rate=learning_rate,
         warmup_steps=int(cfg.warmup_ratio * budget.ceiling), weight_decay=cfg.weight_decay,
-        lr_scheduler_type="linear", logging_steps=cfg.logging_steps, save_strategy="no",
+        lr_scheduler_type="linear", label_smoothing_factor=cfg.label_smoothing, logging_steps=cfg.logging_steps, save_strategy="no",
         report_to=[], disable_tqdm=not cfg.progress, seed=cfg.seed, dataloader_num_workers=0,
         # no transformers length grouping: it emits each run of 50 batches long to short, a cyclic
         # curriculum (drone 77.9 against 86.6); cfg.length_buckets shuffles the batch order instead
@@ -224,7 +239,7 @@ def train(config: TrainConfig, callbacks: Sequence = ()) -> TrainResult:
     )
     time_budget = _time_budget_callback(cfg.max_minutes)
     history, best = ValidationHistory(), {}
-    average = WeightAverage(model, max(5, budget.ceiling / 5)) if cfg.average_weights else None
+    average = WeightAverage(model, max(5.0, cfg.average_horizon * budget.ceiling)) if cfg.average_weights else None
     extra = ([average.callback()] if average else []) + list(callbacks)
     if val:
         noised = _encode_rows(noised_copies(val_rows, cfg.seed), tokenizer, codec, domain, syntax, scheme,
@@ -235,7 +250,9 @@ def train(config: TrainConfig, callbacks: Sequence = ()) -> TrainResult:
     trainer_cls = _autocast_trainer(Trainer) if bf16 else Trainer
     if cfg.length_buckets:
         trainer_cls = bucketed_trainer(trainer_cls, [len(r["input_ids"]) for r in encoded], cfg.batch_size, cfg.seed)
-    trainer = trainer_cls(model=model, args=args, train_dataset=encoded, data_collator=_Batches(tokenizer.pad_token_id),
+    trainer = trainer_cls(model=model, args=args, train_dataset=encoded, data_collator=_Batches(
+                              tokenizer.pad_token_id, cfg.token_dropout, cfg.seed,
+                              model.prepare_decoder_input_ids_from_labels if cfg.label_smoothing else None),
                           callbacks=[time_budget] + extra)
     t0 = time.monotonic()
     out = trainer.train()
