@@ -203,7 +203,7 @@ class Planner:
                             lam, float(np.abs(inputs).sum() * cfg.dt), sizes=dict(num_binaries=coarse.num_binaries,
                             num_variables=coarse.num_variables, num_constraints=coarse.num_constraints))
         snap = self._solve(formula, cfg, x0, hover, deadline, timing, as_plan(seed, cfg), width=0, target=target)
-        if snap.outcome in (Outcome.OPTIMAL, Outcome.FEASIBLE) and snap.objective < seed.objective:
+        if self._better(formula, cfg, x0, snap, seed.objective, timing):
             return snap
         return seed
 
@@ -212,17 +212,30 @@ class Planner:
         """Local search: the fine MILP within ``refine_window`` steps of the best plan's schedule,
         again around each better plan, until one is certified, none is better, ``refine_passes``
         passes are done, or ``deadline``."""
-        from .solve import Outcome
-
         for _ in range(cfg.refine_passes):
             if best.objective <= target or time.perf_counter() >= deadline - MIN_PASS:  # certified, or no time
                 break
             out = self._solve(formula, cfg, x0, hover, deadline, timing, as_plan(best, cfg),
                               width=cfg.refine_window, target=target)
-            if out.outcome not in (Outcome.OPTIMAL, Outcome.FEASIBLE) or out.objective >= best.objective * (1 - 1e-3):
+            if not self._better(formula, cfg, x0, out, best.objective * (1 - 1e-3), timing):
                 break
             best = out
         return best
+
+    def _better(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, out, than: float, timing: Timing) -> bool:
+        """Whether a pass's plan may replace the best one: a plan, cheaper than ``than``, that the
+        verifier accepts.  For an atom the formula uses with both signs the MILP assumes that a step
+        crossing the region's boundary crosses first (``encoding._Builder.expand``), while the
+        verifier samples the flown curve; where the two part (seen: a step that overshoots into one
+        of two regions sharing a corner), the verified plan the pass started from stays the answer
+        instead of an error."""
+        from .solve import Outcome
+
+        if out.outcome not in (Outcome.OPTIMAL, Outcome.FEASIBLE) or not out.objective < than:
+            return False
+        with timing.stage("verify"):
+            return not verify_plan(formula, self.world, cfg, out.X.T, out.U.T, int(np.argmax(out.lam)), x0,
+                                   self.dynamics)
 
     def _solve(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, deadline: float,
                timing: Timing, coarse: Optional[PlanResult] = None, width: Optional[int] = None,

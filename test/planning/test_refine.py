@@ -137,3 +137,27 @@ def test_a_failed_coarse_plan_falls_back_too(monkeypatch):
     monkeypatch.setattr(refine_module, "coarse_config", slow_coarse)
     r = Planner(small_config(horizon=24, dt=0.5, coarse_factor=4), corridor()).plan("F ( b )")
     assert r.ok and r.verified and "coarse-to-fine" not in r.reason, r.reason
+
+
+def test_a_cheaper_pass_plan_that_fails_verification_does_not_replace_the_verified_seed(monkeypatch):
+    """Seen on a random start: a pass's plan overshot into a region between knots where the MILP's
+    step semantics for a two-sided atom assumed otherwise; the planner returned ERROR although the
+    seed it started from was verified.  Here every fine pass returns a cheaper plan that goes nowhere."""
+    from nl2ltl_ros.planning.solve import Outcome, SolveOutcome
+
+    real_solve = Planner._solve
+    bad = []
+
+    def cheaper_but_wrong(self, formula, cfg, x0, hover, deadline, timing, coarse=None, width=None, **kw):
+        out = real_solve(self, formula, cfg, x0, hover, deadline, timing, coarse, width, **kw)
+        if coarse is None or cfg.horizon != 24:
+            return out
+        X = np.repeat(np.asarray(x0, float)[:, None], cfg.horizon + 1, axis=1)  # hovers at the start
+        bad.append(SolveOutcome(Outcome.FEASIBLE, "stub", 0.0, X, np.zeros((6, cfg.horizon)), out.lam, 1e-3))
+        return bad[-1]
+
+    monkeypatch.setattr(Planner, "_solve", cheaper_but_wrong)
+    r = Planner(small_config(horizon=24, dt=0.5, coarse_factor=4, mip_gap=0.0), corridor()).plan("F a & F b")
+    assert bad, "no fine pass ran"
+    assert r.ok and r.verified and "coarse-to-fine" in r.reason, r.reason
+    assert r.objective > 1e-3  # the seed's effort, not the stub's
