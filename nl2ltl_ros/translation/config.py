@@ -52,6 +52,9 @@ class TrainConfig:
     validation_fraction: float = 0.1
     max_validation_rows: int = 200
     patience: int = 4                   # evaluations without a new best before stopping
+    loss_tiebreak: bool = field(default=True, metadata=meta(
+        "Among checkpoints within one validation row of the best exact match, keep the one whose loss on "
+        "the noised validation copy is lowest (within 5%); off: the latest such checkpoint"))
     # bfloat16 autocast for training matmuls: 1.3-2.6x faster steps measured on a CPU with AMX
     # (None = on where the hardware has fast bf16).  Off by default: Table I's figures are
     # float32.  Saved weights and inference stay float32 either way.

@@ -29,7 +29,7 @@ from .model_card import strip_local_paths, write_model_card
 from .data import NUMBER_WORDS, load_examples, normalize_command
 from .train_average import WeightAverage
 from .train_batches import bucketed_trainer
-from .validation import (Budget, ValidationHistory, auto_budget, exact_and_loss, make_callback, noised_copies,
+from .validation import (LOSS_TOLERANCE, Budget, ValidationHistory, auto_budget, exact_and_loss, make_callback, noised_copies,
                          split_validation)
 
 
@@ -246,7 +246,8 @@ def train(config: TrainConfig, callbacks: Sequence = ()) -> TrainResult:
                               cfg.max_source_tokens)
         extra.append(make_callback(_scorer(model, tokenizer, codec, val, noised, max_label + 1, average), budget,
                                    cfg.patience, history, lambda step: best.update(state=_weights(model, average)),
-                                   tolerance=1.0 / len(val)))
+                                   tolerance=1.0 / len(val),
+                                   loss_tolerance=LOSS_TOLERANCE if cfg.loss_tiebreak else None))
     trainer_cls = _autocast_trainer(Trainer) if bf16 else Trainer
     if cfg.length_buckets:
         trainer_cls = bucketed_trainer(trainer_cls, [len(r["input_ids"]) for r in encoded], cfg.batch_size, cfg.seed)

@@ -27,7 +27,7 @@ import math
 import random
 from collections import defaultdict
 from dataclasses import dataclass, field, replace
-from typing import Sequence
+from typing import Optional, Sequence
 
 
 def split_validation(examples: Sequence, fraction: float, max_rows: int, seed: int) -> tuple[list, list]:
@@ -126,20 +126,22 @@ LOSS_TOLERANCE = 0.05  # a later checkpoint within 5% of the lowest noised loss 
 
 
 def better(exact: float, loss: float, best_exact: float, min_loss: float, tolerance: float = 0.0,
-           max_exact: float = -1.0, loss_tolerance: float = LOSS_TOLERANCE) -> bool:
+           max_exact: float = -1.0, loss_tolerance: Optional[float] = LOSS_TOLERANCE) -> bool:
     """Is a later checkpoint better?  Higher exact match wins.  Within ``tolerance`` (one validation
     row) of the highest exact match seen, the loss on the noised copy decides: a checkpoint within
     ``loss_tolerance`` of the lowest such loss wins, so on a plateau the latest checkpoint (the
     furthest along the decaying learning rate) is kept and training goes on; only a loss that has
     risen (overfitting to the synthetic wording) counts against it.  Drone stopped on a 2% rule at
-    step 345 of 476, on a plateau, and lost 6.7 points on golden-dev against the full schedule."""
+    step 345 of 476, on a plateau, and lost 6.7 points on golden-dev against the full schedule.
+    ``loss_tolerance`` None: the loss is not consulted, the latest checkpoint at the top exact wins."""
     if exact > best_exact + tolerance + 1e-9:
         return True
-    return exact >= max(best_exact, max_exact) - tolerance - 1e-9 and loss <= (1.0 + loss_tolerance) * min_loss
+    top = exact >= max(best_exact, max_exact) - tolerance - 1e-9
+    return top and (loss_tolerance is None or loss <= (1.0 + loss_tolerance) * min_loss)
 
 
 def make_callback(scorer, budget: Budget, patience: int, history: ValidationHistory, on_best,
-                  tolerance: float = 0.0):
+                  tolerance: float = 0.0, loss_tolerance: Optional[float] = LOSS_TOLERANCE):
     """A ``TrainerCallback`` that calls ``scorer() -> (exact, noised loss)`` every ``budget.eval_every``
     steps, ``on_best(step)`` on each new best, and stops training after ``patience`` evaluations
     without one (never before ``budget.floor``)."""
@@ -162,7 +164,7 @@ def make_callback(scorer, budget: Budget, patience: int, history: ValidationHist
             lowest = min([l for s, e, l in history.points if e >= top - tolerance - 1e-9 and s >= budget.floor]
                          + [loss])
             history.points.append((step, exact, loss))
-            if first_after_floor or better(exact, loss, history.best_exact, lowest, tolerance, top):
+            if first_after_floor or better(exact, loss, history.best_exact, lowest, tolerance, top, loss_tolerance):
                 history.best_step, history.best_exact, history.best_loss = step, exact, loss
                 self.since_best = 0
                 on_best(step)
