@@ -95,7 +95,7 @@ def our_corpus(args, domain: str) -> Path:
 # TrainConfig fields that decide a cached model is still the one these settings would train
 _TRAIN_KEYS = ("max_steps", "epochs", "learning_rate", "validation_fraction", "max_validation_rows", "patience",
                "freeze_embeddings", "normalize_numbers", "batch_size", "seed", "decoder_layers", "length_buckets",
-               "average_weights")
+               "average_weights", "loss_tiebreak", "label_smoothing", "token_dropout", "average_horizon")
 
 
 _WARM_KEYS = ("init_from", "warm_steps_scale", "warm_lr_scale")  # compared for warm starts only (older caches lack them)

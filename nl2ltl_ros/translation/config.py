@@ -52,7 +52,10 @@ class TrainConfig:
     validation_fraction: float = 0.1
     max_validation_rows: int = 200
     patience: int = 4                   # evaluations without a new best before stopping
-    loss_tiebreak: bool = field(default=True, metadata=meta(
+    # Off by default: on pick's 16-row split (100% exact from step 54-99 of 194) the noised loss picked
+    # a checkpoint in a golden-dev dip at one seed in three (76.4 against 81.2 for the latest); off:
+    # pick 88.2 / 81.2 / 83.3 at seeds 0 / 1 / 2 against 88.9 / 76.4 / 83.3 (benchmarks/results/translator/seeds/)
+    loss_tiebreak: bool = field(default=False, metadata=meta(
         "Among checkpoints within one validation row of the best exact match, keep the one whose loss on "
         "the noised validation copy is lowest (within 5%); off: the latest such checkpoint"))
     # bfloat16 autocast for training matmuls: 1.3-2.6x faster steps measured on a CPU with AMX

@@ -2,8 +2,9 @@
 
 The ``Trainer`` is used as is.  The budget sets itself (see :mod:`.validation`):
 a stratified validation split of the training corpus is scored during
-training, the best checkpoint is kept and training stops when it stops
-improving, within a step ceiling derived from the corpus size.  A callback
+training, the best checkpoint (the latest at the top exact match) is kept and
+training stops when it stops improving, within a step ceiling derived from the
+corpus size.  A callback
 enforces the optional ``max_minutes`` so a caller with a wall-clock limit gets
 a usable model when time is up instead of a killed job.
 """

@@ -15,10 +15,14 @@ and stops when ``patience`` evaluations in a row have not improved on the best.
 The split is the synthesis' own phrasing, so it is ~100% right after a third
 of the budget and its exact match cannot choose among later checkpoints.
 :func:`noised_copies` gives the same rows with words dropped, swapped and
-misspelt: human commands differ from synthetic ones in just these ways, the
-model's loss on them does not saturate, and it rises again when the model
-starts keying on the exact synthetic wording.  Exact match on the clean split
-guards against an early checkpoint; the loss on the noised copy decides.
+misspelt: human commands differ from synthetic ones in just these ways and the
+model's loss on them does not saturate.  With ``TrainConfig.loss_tiebreak``
+that loss decides among the checkpoints at the top exact match; by default it
+is only recorded and the latest such checkpoint is kept (the learning rate has
+decayed furthest there, and the weight average has seen most of the run).
+Measured: on pick's 16-row split the noised loss moved by ±10% between
+neighbouring evaluations, and at seed 1 its minimum fell in a dip of
+golden-dev accuracy (kept step 90 of 194: 76.4 exact; the latest: 81.2).
 """
 
 from __future__ import annotations

@@ -123,8 +123,8 @@ def test_loss_tiebreak_setting_reaches_the_callback(tmp_path, datasets_dir, monk
     rows = (datasets_dir / "drone" / "syn-aug.jsonl").read_text().splitlines()[:40]  # 4 formulas, 7-11 rows each
     corpus = tmp_path / "drone.jsonl"
     corpus.write_text("\n".join(rows) + "\n")
-    for tiebreak in (True, False):
-        train(TrainConfig(domain="drone", train_file=corpus, out_dir=tmp_path / f"m{tiebreak}", max_steps=5,
+    for i, kw in enumerate(({}, {"loss_tiebreak": True})):
+        train(TrainConfig(domain="drone", train_file=corpus, out_dir=tmp_path / f"m{i}", max_steps=5,
                           batch_size=8, encoder_layers=1, decoder_layers=1, progress=False, num_threads=1,
-                          validation_fraction=0.25, loss_tiebreak=tiebreak))
-    assert seen == [training.LOSS_TOLERANCE, None]
+                          validation_fraction=0.25, **kw))
+    assert seen == [None, training.LOSS_TOLERANCE]  # the default keeps the latest top-exact checkpoint
