@@ -87,3 +87,35 @@ def test_building_the_parser_imports_no_heavy_module():
             "print('ok')\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=180)
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]
+
+
+def test_train_has_a_flag_for_every_documented_train_setting_and_passes_it_on(monkeypatch, tmp_path):
+    """TrainConfig fields with metadata get generated flags (help and range from the field), and a
+    flag reaches the config that `train` runs with."""
+    from nl2ltl_ros import translation
+    from nl2ltl_ros.cli import cmd_train
+    from nl2ltl_ros.translation.config import TrainConfig
+
+    actions = {a.dest: a for a in _subparser("train")._actions}
+    documented = [f for f in dataclasses.fields(TrainConfig) if f.metadata]
+    assert {"loss_tiebreak", "label_smoothing", "init_from"} <= {f.name for f in documented}
+    for f in documented:
+        assert f.name in actions and field_meta(f).help.replace("%", "%%") in actions[f.name].help, f.name
+
+    seen = {}
+
+    class Stop(Exception):
+        pass
+
+    def fake_train(cfg):
+        seen["cfg"] = cfg
+        raise Stop
+
+    monkeypatch.setattr(translation, "train", fake_train)
+    args = _subparser("train").parse_args(["--domain", "drone", "--train", str(tmp_path / "t.jsonl"), "--out",
+                                           str(tmp_path / "m"), "--loss-tiebreak", "--label-smoothing", "0.1"])
+    with pytest.raises(Stop):
+        cmd_train.run(args)
+    assert (seen["cfg"].loss_tiebreak, seen["cfg"].label_smoothing, seen["cfg"].token_dropout) == (True, 0.1, 0.0)
+    assert main(["train", "--domain", "drone", "--train", "x.jsonl", "--out", str(tmp_path / "m"),
+                 "--token-dropout", "0.9"]) == 2

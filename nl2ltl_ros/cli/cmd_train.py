@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 from pathlib import Path
 
-WARM_FIELDS = ("init_from", "warm_steps_scale", "warm_lr_scale")  # flags generated from TrainConfig's metadata
 HELP = "fine-tune a seq2seq translator (embedded MiniLM or any seq2seq model) on a JSON Lines corpus"
 
 
@@ -47,7 +47,16 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     from ..config_meta import add_arguments as add_config_arguments
     from ..translation.config import TrainConfig  # no torch: it loads inside run
 
-    add_config_arguments(p.add_argument_group("warm start (TrainConfig)"), TrainConfig, WARM_FIELDS)
+    add_config_arguments(p.add_argument_group("TrainConfig settings (warm start, checkpoint rule, regularisers)"),
+                         TrainConfig, meta_fields())
+
+
+def meta_fields() -> tuple:
+    """TrainConfig's fields that carry help and a range (``field(metadata=...)``): their flags are
+    generated from that metadata; the older fields above have hand-written flags."""
+    from ..translation.config import TrainConfig
+
+    return tuple(f.name for f in dataclasses.fields(TrainConfig) if f.metadata)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -69,11 +78,11 @@ def run(args: argparse.Namespace) -> int:
     from ..config_meta import args_changes
 
     try:
-        warm = {k: v for k, v in args_changes(args, TrainConfig).items() if k in WARM_FIELDS}
+        settings = {k: v for k, v in args_changes(args, TrainConfig).items() if k in meta_fields()}
     except ValueError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
-    cfg = TrainConfig(**warm, domain=args.domain, train_file=args.train, out_dir=args.out, base_model=args.base_model,
+    cfg = TrainConfig(**settings, domain=args.domain, train_file=args.train, out_dir=args.out, base_model=args.base_model,
                       labels=args.labels, max_steps=args.max_steps, max_minutes=args.max_minutes,
                       batch_size=args.batch_size, decoder_layers=args.decoder_layers, seed=args.seed, num_threads=args.threads,
                       validation_fraction=args.validation_fraction, patience=args.patience, progress=not args.quiet,
