@@ -91,29 +91,6 @@ def test_a_tiny_model_trains_with_label_smoothing_and_token_dropout(tmp_path, da
     assert t["config"]["label_smoothing"] == "0.1" and t["config"]["token_dropout"] == "0.1"
 
 
-def test_without_the_loss_tiebreak_the_latest_top_exact_checkpoint_is_kept():
-    from types import SimpleNamespace
-
-    from nl2ltl_ros.translation.validation import Budget, ValidationHistory, make_callback
-
-    budget = Budget(floor=20, ceiling=80, eval_every=10)
-    # saturated at 20; the noised loss jumps about (40 is its lowest, 50-80 are 30-60% above it); 60 is a row below
-    scores = [(0.5, 1.0), (1.0, 0.30), (1.0, 0.25), (1.0, 0.10), (1.0, 0.16), (0.9, 0.13), (1.0, 0.14), (1.0, 0.13)]
-    kept = {}
-    for tiebreak in (0.05, None):
-        it, history, bests = iter(scores), ValidationHistory(), []
-        cb = make_callback(lambda: next(it), budget, 3, history, bests.append, tolerance=0.0, loss_tolerance=tiebreak)
-        state, control = SimpleNamespace(global_step=0, max_steps=80), SimpleNamespace(should_training_stop=False)
-        for step in range(1, 81):
-            state.global_step = step
-            cb.on_step_end(None, state, control)
-            if control.should_training_stop:
-                break
-        kept[tiebreak] = (bests, history.best_step, state.global_step)
-    assert kept[0.05] == ([10, 20, 30, 40], 40, 70)  # the loss decides: 50-70 rose, patience 3 stops at 70
-    assert kept[None] == ([10, 20, 30, 40, 50, 70, 80], 80, 80)  # exact decides: the whole schedule, the last kept
-
-
 def test_loss_tiebreak_setting_reaches_the_callback(tmp_path, datasets_dir, monkeypatch):
     from nl2ltl_ros.translation import training
 

@@ -63,11 +63,12 @@ def test_validation_rows_come_from_the_training_file_only(tmp_path, grouped_corp
     assert len(val) == data["validation_rows"] and {r.natural for r in val} <= corpus and not {r.natural for r in val} & golden
 
 
-def _run(scores, budget, patience):
-    """Drive the callback with a scripted sequence of (exact, loss) scores."""
+def _run(scores, budget, patience, **options):
+    """Drive the callback with a scripted sequence of (exact, loss) scores (``options``: make_callback's
+    ``tolerance`` / ``loss_tolerance``)."""
     it = iter(scores)
     history, bests = ValidationHistory(), []
-    cb = make_callback(lambda: next(it), budget, patience, history, bests.append)
+    cb = make_callback(lambda: next(it), budget, patience, history, bests.append, **options)
     state, control = SimpleNamespace(global_step=0, max_steps=budget.ceiling), SimpleNamespace(should_training_stop=False)
     for step in range(1, budget.ceiling + 1):
         state.global_step = step
@@ -153,18 +154,22 @@ def test_training_saves_a_calibration_and_the_translator_uses_it(tmp_path, group
 def test_a_saturated_split_is_decided_by_the_loss_within_one_row():
     budget = Budget(floor=10, ceiling=100, eval_every=10)
     scores = [(0.9, 0.5), (1.0, 0.3), (0.99, 0.2), (0.99, 0.1), (0.98, 0.05), (0.99, 0.104), (0.99, 0.2), (0.99, 0.2)]
-    it = iter(scores)
-    history, bests = ValidationHistory(), []
-    cb = make_callback(lambda: next(it), budget, 2, history, bests.append, tolerance=0.01)
-    state, control = SimpleNamespace(global_step=0, max_steps=100), SimpleNamespace(should_training_stop=False)
-    for step in range(1, 101):
-        state.global_step = step
-        cb.on_step_end(None, state, control)
-        if control.should_training_stop:
-            break
+    _, bests, stopped_at = _run(scores, budget, 2, tolerance=0.01)
     # 30, 40: one row below the top (1.0) with a lower loss; 50: two rows below, its loss does not count;
     # 60: within 5% of the lowest eligible loss (40's); 70, 80: risen, patience 2
-    assert bests == [10, 20, 30, 40, 60] and state.global_step == 80
+    assert bests == [10, 20, 30, 40, 60] and stopped_at == 80
+
+
+def test_without_the_loss_tiebreak_the_latest_top_exact_checkpoint_is_kept():
+    budget = Budget(floor=20, ceiling=80, eval_every=10)
+    # saturated at 20; the noised loss jumps about (40 is its lowest, 50-80 are 30-60% above it); 60 is a row below
+    scores = [(0.5, 1.0), (1.0, 0.30), (1.0, 0.25), (1.0, 0.10), (1.0, 0.16), (0.9, 0.13), (1.0, 0.14), (1.0, 0.13)]
+    kept = {}
+    for tiebreak in (0.05, None):
+        history, bests, stopped_at = _run(scores, budget, 3, tolerance=0.0, loss_tolerance=tiebreak)
+        kept[tiebreak] = (bests, history.best_step, stopped_at)
+    assert kept[0.05] == ([10, 20, 30, 40], 40, 70)  # the loss decides: 50-70 rose, patience 3 stops at 70
+    assert kept[None] == ([10, 20, 30, 40, 50, 70, 80], 80, 80)  # exact decides: the whole schedule, the last kept
 
 
 def test_noised_copies_keep_the_labels_and_perturb_the_wording(drone_syn_aug):
