@@ -44,6 +44,11 @@ def fields_meta(cls: type) -> dict[str, FieldMeta]:
     return {f.name: field_meta(f) for f in dataclasses.fields(cls)}
 
 
+def documented(cls: type) -> tuple[str, ...]:
+    """The names of ``cls``'s fields declared with :func:`meta` (help, range, choices)."""
+    return tuple(f.name for f in dataclasses.fields(cls) if "nl2ltl" in f.metadata)
+
+
 def range_text(m: FieldMeta) -> str:
     if m.choices:
         return "one of " + ", ".join(map(str, m.choices))

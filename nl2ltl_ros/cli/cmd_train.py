@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import sys
 from pathlib import Path
@@ -44,19 +43,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--threads", type=int, default=None, help="torch CPU threads (1 is best on a busy machine)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
-    from ..config_meta import add_arguments as add_config_arguments
+    from ..config_meta import add_arguments as add_config_arguments, documented
     from ..translation.config import TrainConfig  # no torch: it loads inside run
 
+    # the fields declared with help and a range get flags generated from it; the older ones above are hand-written
     add_config_arguments(p.add_argument_group("TrainConfig settings (warm start, checkpoint rule, regularisers)"),
-                         TrainConfig, meta_fields())
-
-
-def meta_fields() -> tuple:
-    """TrainConfig's fields that carry help and a range (``field(metadata=...)``): their flags are
-    generated from that metadata; the older fields above have hand-written flags."""
-    from ..translation.config import TrainConfig
-
-    return tuple(f.name for f in dataclasses.fields(TrainConfig) if f.metadata)
+                         TrainConfig, documented(TrainConfig))
 
 
 def run(args: argparse.Namespace) -> int:
@@ -75,10 +67,11 @@ def run(args: argparse.Namespace) -> int:
     if not args.domain or not args.train:
         print("error: --domain and --train are required (or --lifted --domains D ...)", file=sys.stderr)
         return 2
-    from ..config_meta import args_changes
+    from ..config_meta import args_changes, documented
 
+    generated = documented(TrainConfig)
     try:
-        settings = {k: v for k, v in args_changes(args, TrainConfig).items() if k in meta_fields()}
+        settings = {k: v for k, v in args_changes(args, TrainConfig).items() if k in generated}
     except ValueError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Optional
 
 from ..config_meta import meta
+from ..config_meta import documented
 from ..config_meta import problems as range_problems
 
 
@@ -132,8 +133,7 @@ class TrainConfig:
             raise ValueError("encoder_layers and decoder_layers must be between 1 and 6 (MiniLM-L6)")
         if self.init_from is not None:
             self.init_from = Path(self.init_from)
-        for problem in range_problems(self, ("warm_steps_scale", "warm_lr_scale", "average_horizon",
-                                             "label_smoothing", "token_dropout")):
+        for problem in range_problems(self, documented(TrainConfig)):  # the fields declared with a range
             raise ValueError(problem)
         return self
 
