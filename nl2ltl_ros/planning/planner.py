@@ -266,7 +266,7 @@ class Planner:
             if coarse is not None:
                 cfg = cfg.replace(mip_gap=min(cfg.mip_gap, PASS_GAP),
                                   max_nodes=cfg.pass_max_nodes if width is not None else cfg.max_nodes)
-            out = solve(model, cfg, left, target if coarse is not None else math.nan)
+            out = solve(model, cfg, left, target)  # only the restricted passes are given one
         out.sizes = sizes
         if coarse is not None:
             out.dual_bound = math.nan  # a bound of the restricted model, not of the problem
