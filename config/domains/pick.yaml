@@ -6,6 +6,10 @@ raw_syntax: prefix
 canonical:
   words: {globally: globally}
   bare_root_unary_atom: true
+# Other names of a colour the APs say: the red cubes look orange (or pink, peach) on the videos
+# people described, so synthesis sometimes says one of these for "red" (synthesis/names.py).
+value_names:
+  red: [orange, pink, peach]
 atomic_propositions:
   - {name: scan, letter: S, phrase: scan, tags: [action],
      descriptions: [scan the table]}

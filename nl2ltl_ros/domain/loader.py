@@ -14,6 +14,8 @@ File format (every key but ``name``, ``atomic_propositions`` and
     canonical:
       words: {globally: always}   # operator → canonical word
       bare_root_unary_atom: true  # ``finally go to the blue room`` at top level
+    value_names:                  # other names of a value the APs' words say (synthesis)
+      red: [orange, pink]
     atomic_propositions:
       - {name: blue_room, letter: B, phrase: go to the blue room,
          descriptions: [the blue room], tags: [room]}
@@ -141,8 +143,37 @@ def domain_from_dict(data: dict, *, path: Path | None = None) -> Domain:
     return Domain(
         name=str(data["name"]), description=str(data.get("description", "")), aps=tuple(aps),
         structures=structures, raw_syntax=Syntax(data.get("raw_syntax", "infix")),
-        infix_style=infix_style, canonical_style=canonical_style, path=path,
+        infix_style=infix_style, canonical_style=canonical_style,
+        value_names=_value_names(data.get("value_names"), aps, where), path=path,
     )
+
+
+def _value_names(spec: Any, aps: list[AtomicProposition], where: str) -> tuple:
+    """``value_names`` checked: each key a word the APs say, each name a new word or words
+    that no AP says (else "red: [blue]" would make two APs one) and no other key names."""
+    if spec is None:
+        return ()
+    if not isinstance(spec, dict) or not spec:
+        raise DomainError(f"{where}: value_names must be a mapping of a word to a list of its other names")
+    said = {w for a in aps for t in (a.phrase, *a.descriptions, *a.actions) for w in t.lower().split()}
+    out, seen = [], set(map(str, spec))
+    for word, names in spec.items():
+        word = str(word)
+        if word not in said:
+            raise DomainError(f"{where}: value_names: no AP says {word!r}")
+        if isinstance(names, str) or not isinstance(names, list) or not names:
+            raise DomainError(f"{where}: value_names: {word!r} needs a list of names")
+        clean = []
+        for n in names:
+            n = " ".join(str(n).lower().split())
+            if not n or not all(w.isalpha() for w in n.split()):
+                raise DomainError(f"{where}: value_names: {word!r}: name {n!r} must be words")
+            if n in seen or set(n.split()) & said:
+                raise DomainError(f"{where}: value_names: {word!r}: name {n!r} is already a word of the domain")
+            seen.add(n)
+            clean.append(n)
+        out.append((word, tuple(clean)))
+    return tuple(out)
 
 
 def _structure(s: dict, aps: list[AtomicProposition], where: str) -> Structure:

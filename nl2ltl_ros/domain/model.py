@@ -95,6 +95,9 @@ class Domain:
     raw_syntax: Syntax
     infix_style: InfixStyle = InfixStyle()
     canonical_style: CanonicalStyle = CanonicalStyle()
+    #: other names people give an attribute value the APs say ("red" → "orange", "pink"),
+    #: as (word, names) pairs; synthesis sometimes says a name for the word (synthesis/names.py)
+    value_names: tuple[tuple[str, tuple[str, ...]], ...] = ()
     path: Optional[Path] = field(default=None, compare=False)
 
     # --- lookup -----------------------------------------------------------

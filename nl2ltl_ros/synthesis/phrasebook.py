@@ -131,6 +131,35 @@ PHRASEBOOK: dict[str, tuple[str, ...]] = {
         "{avoid:b} to get to {a}",
         "{avoid:b} on your way to {a}",
         "{avoid:b} while you {go:a}",
+        "only go through {not:b} to get to {a}",
+        "go only through {not:b} to {a}",
+        "{go:a} but only through {not:b}",
+    ),
+    # F(a & F b) where the rooms are the whole space (rules paraphraser, there only): going
+    # "only through a" to b is crossing a on the way, not keeping out of the rest (that is
+    # said with "not", above); a domain of mixed places (drone) says none of these
+    "sequence_rooms": (
+        "{go:b} but only go through {a}",
+        "{go:b} but only go through {a} to get there",
+        "{go:b} but only through {a}",
+        "{go:b} but only via {a}",
+        "{go:b} only via {a}",
+        "{go:b} only through {a}",
+        "only go through {a} to get to {b}",
+        "only {through:a} on the way to {b}",
+        "{through:a} only to reach {b}",
+        "{go:b} by passing through only {a}",
+        "{go:b} but only if you {through:a} first",
+        "{go:b} but only if it takes you through {a}",
+        "only {go:b} by first {going:a}",
+    ),
+    # F((a | b) & F c) there: "only through a or b"
+    "either_then_rooms": (
+        "{go:c} through {np_or:a,b} only",
+        "{go:c} but only through {np_or:a,b}",
+        "only go through {np_or:a,b} to get to {c}",
+        "{go:c} by going through {np_or:a,b} only",
+        "{go:c} either through {a} or through {b} only",
     ),
     "visit_within": (
         "{go:a} , and always {stay:b}",

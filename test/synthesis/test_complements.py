@@ -18,6 +18,8 @@ from nl2ltl_ros.synthesis.paraphrase.rules import RulesConfig, RulesParaphraser
 from nl2ltl_ros.synthesis.templates import template_sentences
 
 PICK_COLOURS = {"red", "blue", "yellow", "green"}
+#: the other names pick.yaml gives a colour ("orange" for red): read as the colour they name
+OTHER_NAMES = {n: w for w, names in load_domain("pick").value_names for n in names}
 #: words that put the colour after them outside the set ("all but red", "leave the red ones")
 EXCLUDERS = {"not", "non", "but", "except", "other", "than", "leave", "leaving", "ignore", "ignoring",
              "skip", "skipping", "unless", "apart", "save", "touch", "isn't"}
@@ -33,7 +35,7 @@ def _outputs(domain, formula, n=40, seeds=range(6)):
 
 def kept_colours(text: str) -> set[str]:
     """The colours a pick command asks for: the ones it names, or all but the ones it excepts."""
-    w = text.replace(",", " , ").replace(".", " . ").split()
+    w = [OTHER_NAMES.get(t, t) for t in text.replace(",", " , ").replace(".", " . ").split()]
     named = [(i, c) for i, c in enumerate(w) if c in PICK_COLOURS]
     excluded = {c for i, c in named if EXCLUDERS & set(w[max(0, i - 4): i])}
     if excluded:

@@ -29,6 +29,7 @@ from ...ltl import parse_infix
 from ...ltl.ast import Formula, rename_atoms
 from .. import complements as cx
 from .. import lexicon as lx
+from .. import names as nm
 from ..backtranslate import BackTranslator
 from ..frames import match_frame
 from ..phrasebook import PHRASEBOOK
@@ -50,11 +51,13 @@ class RulesConfig:
     contraction: float = 0.3    # "do not" → "don't" / "do n't"
     ending: float = 0.04        # "… and stop" after a command that ends at a goal
     exception: float = 0.3      # "all the cubes , but leave the red ones" for "any non red cubes"
+    value_name: float = nm.RATE  # a value's other name said for it (domain value_names, names.py)
     #: attempts per requested paraphrase before giving up on distinct ones
     attempts_per_output: int = 12
 
     def __post_init__(self) -> None:
-        for name in ("noise", "synonym_rate", "polite", "narrative", "terse", "contraction", "ending", "exception"):
+        for name in ("noise", "synonym_rate", "polite", "narrative", "terse", "contraction", "ending", "exception",
+                     "value_name"):
             v = getattr(self, name)
             if not 0.0 <= v <= 1.0:
                 raise ValueError(f"RulesConfig.{name} must be in [0, 1], got {v}")
@@ -68,7 +71,7 @@ class RulesParaphraser:
     def __init__(self, domain: Domain, config: RulesConfig = RulesConfig()):
         self.domain, self.config = domain, config
         texts = [d for ap in domain.aps for d in ap.descriptions + ap.actions] + [ap.phrase for ap in domain.aps]
-        self.protected = nz.protected_words(texts)
+        self.protected = nz.protected_words(texts + list(nm.name_words(domain)))
         self.complements, self.rooms = cx.complement_classes(domain), cx.room_partition(domain)
         if self.complements or self.rooms:  # their exceptions' words carry logic there
             self.protected = self.protected | lx.EXCEPTION_WORDS
@@ -129,8 +132,11 @@ class RulesParaphraser:
             strict = parse_infix(f"F {roles['a']} & G !{roles['b']}")
             if strict not in self.domain.formula_set:
                 return PHRASEBOOK[kind] + PHRASEBOOK["visit_while_never"]
-        if kind == "visit_avoid_always" and roles["b"] in self.rooms and roles["a"] in self.rooms:
+        in_rooms = bool(self.rooms) and all(r in self.rooms for r in roles.values())
+        if kind == "visit_avoid_always" and in_rooms:
             return PHRASEBOOK[kind] + PHRASEBOOK["visit_avoid_rooms"]
+        if kind in ("sequence", "either_then") and in_rooms:  # "… but only through a"
+            return PHRASEBOOK[kind] + PHRASEBOOK[f"{kind}_rooms"]
         return PHRASEBOOK[kind]
 
     def register(self, text: str, rng: random.Random) -> str:
@@ -145,6 +151,8 @@ class RulesParaphraser:
 
     def one(self, source: str, f: Formula, rng: random.Random) -> Paraphrase:
         text, label = self.content(source, f, rng)
+        if self.domain.value_names:  # "every cube that is not orange" (no draws elsewhere)
+            text = nm.rename_values(text, self.domain.value_names, rng, self.config.value_name)
         text = self.register(nz.tidy(text), rng)
         if rng.random() < self.config.contraction:
             text = nz.contract(text, rng)
