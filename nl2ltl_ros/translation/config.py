@@ -185,8 +185,9 @@ class TranslatorConfig:
     # auto picks it where there is no fast bfloat16 (float32 without fbgemm).
     precision: str = field(default="auto", metadata=meta(
         "Lean decoding arithmetic: auto (bfloat16 where the CPU has fast bfloat16, near ties rechecked "
-        "in float32; else float16 weights), float32, bfloat16, float16 (weights only, float32 arithmetic)",
-        choices=["auto", "float32", "bfloat16", "float16"], read_only=True))
+        "in float32; else float16 weights), float32, bfloat16, float16 (weights only, float32 arithmetic), "
+        "int8 (int8 weights and Linear inputs, fbgemm)",
+        choices=["auto", "float32", "bfloat16", "float16", "int8"], read_only=True))
     # bfloat16 moved candidate scores by at most 0.27 nats on golden-dev (p99 0.1); 3-8% of commands
     # are this close and take the float32 answer
     recheck_margin: float = field(default=0.5, metadata=meta(

@@ -40,7 +40,9 @@ from typing import Optional
 import torch
 import torch.nn.functional as F
 
-PRECISIONS = ("auto", "float32", "bfloat16", "float16")
+from .lean_int8 import fbgemm_int8, to_int8
+
+PRECISIONS = ("auto", "float32", "bfloat16", "float16", "int8")
 
 
 @functools.lru_cache(maxsize=1)
@@ -81,10 +83,11 @@ def resolve_dtype(precision: str) -> torch.dtype:
     if precision not in PRECISIONS:
         raise ValueError(f"precision must be one of {PRECISIONS}, got {precision!r}")
     if precision == "auto":
-        return torch.bfloat16 if cpu_has_fast_bf16() else torch.float16 if fbgemm_fp16() else torch.float32
-    if precision == "float16" and not fbgemm_fp16():  # x86 torch builds have it
-        raise ValueError("precision float16 needs fbgemm")
-    return {"bfloat16": torch.bfloat16, "float16": torch.float16}.get(precision, torch.float32)
+        return (torch.bfloat16 if cpu_has_fast_bf16() else torch.int8 if fbgemm_int8()
+                else torch.float16 if fbgemm_fp16() else torch.float32)
+    if (precision == "float16" and not fbgemm_fp16()) or (precision == "int8" and not fbgemm_int8()):
+        raise ValueError(f"precision {precision} needs fbgemm")  # x86 torch builds have it
+    return {"bfloat16": torch.bfloat16, "float16": torch.float16, "int8": torch.int8}.get(precision, torch.float32)
 
 
 class _Dense:
@@ -120,8 +123,8 @@ class _Dense:
         return F.gelu(y) if self.gelu else y
 
 
-def _act(dtype: torch.dtype) -> torch.dtype:  # float16 halves only the Linear weights
-    return torch.float32 if dtype == torch.float16 else dtype
+def _act(dtype: torch.dtype) -> torch.dtype:  # float16 halves only the Linear weights (int8: see lean_int8)
+    return torch.float32 if dtype in (torch.float16, torch.int8) else dtype
 
 
 def _ln(m, dtype) -> tuple:
@@ -188,6 +191,8 @@ class LeanBert2Bert:
         self._t = _Dense([head.transform.dense], dtype, gelu=True)
         self._tln = _ln(head.transform.LayerNorm, dtype)
         self._out = _Dense([head.decoder], dtype)
+        if dtype == torch.int8:  # built in float32 above, then its Linear weights quantised
+            to_int8(self)
 
     @staticmethod
     def supports(model) -> bool:

@@ -54,10 +54,10 @@ class Translator:
             from .lean_bert import LeanBert2Bert, resolve_dtype
 
             if LeanBert2Bert.supports(model):
-                dtype = resolve_dtype(self.config.precision)
+                c, dtype = self.config, resolve_dtype(self.config.precision)
                 self._lean = LeanBert2Bert(model, dtype)
                 self.precision = str(dtype).removeprefix("torch.")
-                if self.config.precision == "auto" and self.precision == "bfloat16" and self.config.beam_size > 1:
+                if c.precision == "auto" and self.precision in ("bfloat16", "int8") and c.beam_size > 1:
                     self._recheck = LeanBert2Bert(model)  # float32, for near ties (see translate_batch)
         self.rechecked = 0  # commands decoded again in float32 (auto precision), for the benchmarks
         self._lock = threading.Lock()
@@ -149,7 +149,7 @@ class Translator:
         failed = self._decode_chunks(todo, inputs, size, self._lean, beams, spent)
         cands = {i: self._candidates(b) for i, b in beams.items()}
         if self._recheck is not None:
-            # auto precision: the search ran in bfloat16; a command whose two best formulas are within
+            # auto precision: the search ran in bfloat16 (or int8); a command whose two best formulas are within
             # recheck_margin nats is decoded again in float32 and takes that answer (bfloat16 moved
             # scores by up to 0.27 nats on golden-dev, so only near ties can turn)
             close = [i for i in todo if i in cands and self._near_tie(cands[i])]

@@ -1,0 +1,95 @@
+"""int8 Linear layers for :class:`~.lean_bert.LeanBert2Bert` (precision ``int8``).
+
+Why: on a CPU without fast bfloat16 (AVX2 only) a decoding step of a few rows is memory-bound on the
+Linear weights (15 MB of float32 in the decoder), and the encoder's GEMMs are small enough that fbgemm's
+int8 kernels beat its float32 and float16 ones.  int8 weights are a quarter of float32's bytes and half
+of float16's.
+
+Formulation (fbgemm's dynamic quantisation, packed once at load): each weight row ``o`` (an output
+channel) is stored as ``q[o] = round(W[o] / s_o)`` in int8 with ``s_o = max|W[o]| / 127``; at each call
+the input ``x`` (all rows of the call together) is quantised to 7-bit unsigned integers with one scale
+and zero point from its min and max (``reduce_range``: AVX2's 8-bit multiply-adds would saturate on full
+8-bit inputs), the product is summed in int32 and scaled back to float32, then the float32 bias (and GELU)
+are applied.  LayerNorm, softmax, attention, the embeddings and the output projection to the label
+vocabulary stay float32 (``LeanBert2Bert`` builds float32 and :func:`to_int8` swaps the Linear layers).
+
+Because the input scale is shared by the rows of a call, a command's scores can move by a little with the
+commands batched beside it; ``precision: auto`` rechecks near ties in float32 (``recheck_margin``), which
+is what keeps its top answers as float32's.
+"""
+
+from __future__ import annotations
+
+import functools
+import warnings
+
+import torch
+import torch.nn.functional as F
+
+
+@functools.lru_cache(maxsize=1)
+def fbgemm_int8() -> bool:
+    """True when fbgemm's dynamic int8 linear works here (x86 torch builds)."""
+    try:
+        w = torch.tensor([[1.0, -1.0], [0.5, 0.25]])
+        y = Int8Linear(w, torch.zeros(2))(torch.tensor([[2.0, 1.0]]))
+        return abs(float(y[0, 0]) - 1.0) < 0.05 and abs(float(y[0, 1]) - 1.25) < 0.05
+    except (AttributeError, RuntimeError, NotImplementedError):
+        return False
+
+
+def _engine() -> str:
+    """fbgemm (the AVX2/AVX512 kernels) where this build has it, else torch's current engine."""
+    engines = torch.backends.quantized.supported_engines
+    return "fbgemm" if "fbgemm" in engines else torch.backends.quantized.engine
+
+
+class Int8Linear:
+    """``x W^T + b`` (then GELU if ``gelu``) with ``W`` per-output-channel int8, packed once (fbgemm);
+    float32 input, bias and output."""
+
+    def __init__(self, w: torch.Tensor, b: torch.Tensor, gelu: bool = False):
+        w = w.detach().float().contiguous()
+        scale = (w.abs().amax(dim=1) / 127.0).clamp_min(1e-12).double()
+        zero = torch.zeros(w.shape[0], dtype=torch.long)
+        before = torch.backends.quantized.engine
+        with warnings.catch_warnings():  # quantized tensors are deprecated in torch 2.x; the ops still ship
+            warnings.simplefilter("ignore")
+            torch.backends.quantized.engine = _engine()  # the packed weights keep the engine they were made for
+            try:
+                q = torch.quantize_per_channel(w, scale, zero, 0, torch.qint8)
+                self.packed = torch.ops.quantized.linear_prepack(q, b.detach().float().contiguous())
+            finally:
+                torch.backends.quantized.engine = before
+        self.gelu = gelu
+        self.shape = tuple(w.shape)
+
+    def __call__(self, x: torch.Tensor) -> torch.Tensor:
+        y = torch.ops.quantized.linear_dynamic(x, self.packed, True)  # reduce_range: 7-bit inputs (AVX2)
+        return F.gelu(y) if self.gelu else y
+
+
+def _swap(dense) -> Int8Linear:
+    """An int8 copy of a float32 ``lean_bert._Dense`` (its weights ``w``, bias ``b`` and ``gelu``)."""
+    return Int8Linear(dense.w, dense.b, dense.gelu)
+
+
+def to_int8(lean) -> None:
+    """Make a float32 ``LeanBert2Bert`` the int8 one, in place: the decoder layers' Linear layers
+    (projections, cross-attention, feed-forward) and the LM head's transform become int8; the encoder's
+    become float16 weights (fbgemm, float32 arithmetic, as precision float16), and the output
+    projection onto the (few dozen) label words stays float32, so scores are not rounded last.
+
+    Not the encoder in int8: it runs once per command over all its tokens (a padded batch: all its
+    commands' tokens) with one input scale per call, and its feed-forward inputs have outlier channels
+    (up to 24 against a median of 0.3 measured on pick); int8 there moved top-answer scores by up to
+    1.9 nats and turned 5 of 144 pick answers, against 1 with the decoder alone (0.14 nats), for 10%
+    more speed."""
+    for layer in lean._enc:
+        for name in ("qkv", "o", "ff1", "ff2"):
+            dense = getattr(layer, name)  # lean_bert._Dense: its float16 branch runs when .fp16 is set
+            dense.fp16 = torch.ops.quantized.linear_prepack_fp16(dense.w, dense.b)
+    for layer in lean._dec:
+        for name in ("qkv", "o", "cq", "ckv", "co", "ff1", "ff2"):
+            setattr(layer, name, _swap(getattr(layer, name)))
+    lean._t = _swap(lean._t)
