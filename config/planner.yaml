@@ -32,3 +32,4 @@
     coarse_max_nodes: 50      # effort of the coarse MILP: nodes, the same on any CPU (the share is the backstop)
     pass_max_nodes: 1         # effort of each fine pass: the root node and its heuristics
     refine_passes: 2          # local search: at most this many windowed passes after the snap
+    snap_hold: 4              # snap: memberships held this many steps on either side stay fixed (only switch times move; 0: off)

@@ -32,7 +32,7 @@ from .certify import Attempt, certified_target, effort_bound, finish
 from .config import PlannerConfig
 from .dynamics import DOUBLE_INTEGRATOR, POS, VEL, start_state
 from .precheck import unsatisfiable_reason
-from .refine import as_plan, coarse_configs, resample, restrict_to_schedule
+from .refine import as_plan, coarse_configs, hold_schedule, resample, restrict_to_schedule
 from .results import ErrorKind, PlanResult, PlanStatus, Timing
 from .verify import verify_plan
 from .world import World, load_world
@@ -202,7 +202,10 @@ class Planner:
         seed = SolveOutcome(Outcome.FEASIBLE, "the coarse plan, resampled", 0.0, states.T.copy(), inputs.T.copy(),
                             lam, float(np.abs(inputs).sum() * cfg.dt), sizes=dict(num_binaries=coarse.num_binaries,
                             num_variables=coarse.num_variables, num_constraints=coarse.num_constraints))
-        snap = self._solve(formula, cfg, x0, hover, deadline, timing, as_plan(seed, cfg), width=0, target=target)
+        snap = self._solve(formula, cfg, x0, hover, deadline, timing, as_plan(seed, cfg), width=0, target=target,
+                           hold=cfg.snap_hold)
+        if snap.outcome is Outcome.INFEASIBLE and cfg.snap_hold:  # the held memberships left no plan
+            snap = self._solve(formula, cfg, x0, hover, deadline, timing, as_plan(seed, cfg), width=0, target=target)
         if self._better(formula, cfg, x0, snap, seed.objective, timing):
             return snap
         return seed
@@ -239,10 +242,11 @@ class Planner:
 
     def _solve(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, deadline: float,
                timing: Timing, coarse: Optional[PlanResult] = None, width: Optional[int] = None,
-               target: float = math.nan):
+               target: float = math.nan, hold: int = 0):
         """Build and solve one MILP (restricted to ``coarse``'s schedule when given) → SolveOutcome;
         ``target``: the objective that certifies a plan (:func:`~.certify.certified_target`), where a
-        restricted pass stops instead of closing its own, weaker gap."""
+        restricted pass stops instead of closing its own, weaker gap; ``hold``: keep ``coarse``'s memberships
+        away from its switches too (:func:`~.refine.hold_schedule`)."""
         from .encoding import build  # casadi only from here on
         from .solve import Outcome, SolveOutcome, solve
 
@@ -253,6 +257,8 @@ class Planner:
                 model = build(formula, self.world, cfg, x0, hover=hover, dynamics=self.dynamics)
                 if coarse is not None:
                     restrict_to_schedule(model, coarse, self.world, cfg, width)
+                    if hold:
+                        hold_schedule(model, coarse, self.world, cfg, hold)
         except Exception as e:  # noqa: BLE001
             return SolveOutcome(Outcome.BUILD_FAILED, f"could not build the MILP: {e}", 0.0)
         sizes = dict(num_binaries=model.num_binaries, num_variables=int(model.opti.nx),

@@ -12,9 +12,11 @@ schedule is close to the fine one's.  So (``coarse_factor = r``):
    zero-order-hold path with the same effort, so once the fine verifier accepts it,
    it is a fine plan that cost no solver time (the *seed*);
 3. *snap*: the fine MILP with every binary allowed only where the seed has it at
-   that very fine step (:func:`restrict_to_schedule` with ``width = 0``): an almost
-   fixed schedule, solved in a fraction of a second, whose trajectory now uses the
-   finer steps (typically 10-25% less effort than the seed);
+   that very fine step (:func:`restrict_to_schedule` with ``width = 0``), and, away from
+   the seed's switches (``snap_hold`` steps), held where the seed has it
+   (:func:`hold_schedule`): an almost fixed schedule whose switch times may still move,
+   solved in a fraction of a second, whose trajectory now uses the finer steps
+   (typically 10-25% less effort than the seed);
 4. *local search*: the fine MILP with the binaries allowed within ``± refine_window``
    fine steps of the best plan's schedule, repeated around each better plan until
    one is certified, none is better, ``refine_passes`` passes are done, or the share of
@@ -176,6 +178,44 @@ def _windows(flags: np.ndarray, T: int, rho: float, width: int) -> np.ndarray:
         lo, hi = max(0, centre - width), min(T, centre + width + 1)
         out[..., lo:hi] = np.maximum(out[..., lo:hi], np.asarray(row, float)[..., None])
     return out
+
+
+def _held(flags: np.ndarray, hold: int) -> np.ndarray:
+    """flags (…, T) → 1 where the flag holds on every step within ±hold (clipped to the horizon)."""
+    flags = np.asarray(flags, bool)
+    out = np.zeros(flags.shape)
+    T = flags.shape[-1]
+    for k in range(T):
+        out[..., k] = np.all(flags[..., max(0, k - hold):k + hold + 1], axis=-1)
+    return out
+
+
+def hold_schedule(model: "Model", plan: PlanResult, world: World, cfg: PlannerConfig, hold: int) -> None:
+    """Keep the fine ``plan``'s region memberships fixed away from its switches: a knot inside a
+    region on every step within ``±hold`` stays inside (``z_k = 1``), and one outside by a face on
+    every such step stays outside by it (its first such face, ``f_{i,k} = 1``).
+
+    Why: with only the snap's upper bounds (``z ≤`` the plan's membership) the root LP may
+    drop any membership, and HiGHS spends most of a snap's time in root cuts and a sub-MIP
+    before its first plan; a plan's effort mostly moves where it enters and leaves regions, so the
+    snap keeps that freedom only within ``hold`` steps of each switch.  Constraints only: its plans are
+    plans of the full problem; the caller snaps again without it when this leaves none."""
+    import casadi as ca
+
+    T = int(cfg.horizon)
+    P = np.asarray(plan.states)[:T, :3]
+    o = model.opti
+    for name, z in (model.knot_atoms or {}).items():
+        if isinstance(z, ca.DM) or not z.is_symbolic():
+            continue
+        o.subject_to(z >= ca.DM(_held(world.regions[name].contains(P, BOUNDARY_TOL), hold)))
+    for name, (rows, fb) in (model.knot_faces or {}).items():
+        r = world.regions[name]
+        held = _held((P @ r.A[rows].T >= r.b[rows][None, :] + cfg.margin + 1e-6).T, hold)  # (faces, T)
+        first = np.zeros_like(held)
+        for k in np.flatnonzero(held.any(axis=0)):
+            first[np.argmax(held[:, k]), k] = 1.0  # one face per knot: a negative atom allows no more
+        o.subject_to(ca.vec(fb) >= ca.vec(ca.DM(first)))
 
 
 def restrict_to_schedule(model: "Model", coarse: PlanResult, world: World, cfg: PlannerConfig,
