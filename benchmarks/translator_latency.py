@@ -54,17 +54,19 @@ def _batched(tr, texts) -> tuple[list, float, float]:
     return out, len(texts) / (time.perf_counter() - t0), len(texts) / (time.process_time() - c0)
 
 
-def defaults(model, texts, examples) -> dict:
-    """Single-command latency and batched throughput with ``TranslatorConfig()`` as a user gets it,
-    beside the same with float32 arithmetic (the reference answers), measured in the same run."""
+def defaults(model, texts, examples, precision: str = "auto") -> dict:
+    """Single-command latency and batched throughput with ``TranslatorConfig()`` as a user gets it
+    (``precision``: another lean precision in its place, to compare), beside the same with float32
+    arithmetic (the reference answers), measured in the same run."""
     all_texts = [e.natural for e in examples]
-    tr = Translator.load(model, TranslatorConfig())
+    tr = Translator.load(model, TranslatorConfig(precision=precision))
     tr.translate_batch(all_texts[:64])  # warm-up: oneDNN kernels for the common shapes, constraint caches
-    alone, ms, cpu = _singles(tr, texts)
     tr.rechecked = 0
+    alone, ms, cpu = _singles(tr, texts)
+    single_rechecked, tr.rechecked = tr.rechecked, 0
     batch, per_s, per_cpu = _batched(tr, all_texts)
     rechecked = tr.rechecked
-    greedy = Translator.load(model, TranslatorConfig(beam_size=1, top_k=1))
+    greedy = Translator.load(model, TranslatorConfig(beam_size=1, top_k=1, precision=precision))
     greedy.translate_batch(all_texts[:64])
     _, per_s1, _ = _batched(greedy, all_texts)
     ref = Translator.load(model, TranslatorConfig(precision="float32"))
@@ -73,11 +75,12 @@ def defaults(model, texts, examples) -> dict:
     batch32, per_s32, per_cpu32 = _batched(ref, all_texts)
     exact = sum(r.formula == e.formula for r, e in zip(batch, examples))
     exact32 = sum(r.formula == e.formula for r, e in zip(batch32, examples))
-    return {"precision": tr.precision, "recheck_margin": tr.config.recheck_margin,
+    return {"precision_setting": precision, "precision": tr.precision, "recheck_margin": tr.config.recheck_margin,
             "single_p50_ms": round(statistics.median(ms), 2), "single_p90_ms": round(pct(ms, 0.9), 2),
             "single_p50_cpu_ms": round(statistics.median(cpu), 2),
             "batch_n": len(all_texts), "batch_size": tr.config.batch_size, "batch_cmd_per_s": round(per_s, 1),
             "batch_cmd_per_cpu_s": round(per_cpu, 1), "batch_rechecked_in_float32": rechecked,
+            "single_rechecked_in_float32": single_rechecked,
             "batch_beam1_cmd_per_s": round(per_s1, 1),
             "batch_agrees": f"{sum(a.formula == b.formula for a, b in zip(alone, batch))} / {len(alone)}",
             "float32_single_p50_ms": round(statistics.median(ms32), 2),
@@ -85,6 +88,34 @@ def defaults(model, texts, examples) -> dict:
             "float32_batch_cmd_per_s": round(per_s32, 1), "float32_batch_cmd_per_cpu_s": round(per_cpu32, 1),
             "top1_equal_to_float32": f"{sum(a.formula == b.formula for a, b in zip(batch, batch32))} / {len(batch)}",
             "exact": round(100 * exact / len(examples), 2), "float32_exact": round(100 * exact32 / len(examples), 2)}
+
+
+def compare(model, texts, examples, precisions: list, rounds: int) -> list[dict]:
+    """The default settings at each of ``precisions`` in one process, interleaved (each round times every
+    precision in turn, so swings of the load hit them alike): medians over the rounds of the single-command
+    p50 wall and CPU time and of the batched commands per wall and CPU second; top answers against the first."""
+    all_texts = [e.natural for e in examples]
+    trs = {p: Translator.load(model, TranslatorConfig(precision=p)) for p in precisions}
+    for tr in trs.values():
+        tr.translate_batch(all_texts[:64])  # warm-up
+    runs: dict = {p: [] for p in precisions}
+    for _ in range(rounds):
+        for p, tr in trs.items():
+            _, ms, cpu = _singles(tr, texts)
+            tr.rechecked = 0
+            batch, per_s, per_cpu = _batched(tr, all_texts)
+            runs[p].append((statistics.median(ms), statistics.median(cpu), per_s, per_cpu, batch))
+    ref = runs[precisions[0]][-1][4]
+
+    def med(p, i, digits):
+        return round(statistics.median(r[i] for r in runs[p]), digits)
+
+    return [{"precision_setting": p, "precision": trs[p].precision, "rounds": rounds,
+             "single_p50_ms": med(p, 0, 2), "single_p50_cpu_ms": med(p, 1, 2),
+             "batch_cmd_per_s": med(p, 2, 1), "batch_cmd_per_cpu_s": med(p, 3, 1),
+             "top1_equal": f"{sum(a.formula == b.formula for a, b in zip(runs[p][-1][4], ref))} / {len(ref)}",
+             "exact": round(100 * sum(a.formula == e.formula for a, e in zip(runs[p][-1][4], examples)) / len(ref), 2),
+             "rechecked_in_float32": trs[p].rechecked} for p in precisions]
 
 
 def cpu_name() -> str:
@@ -109,6 +140,11 @@ def main() -> int:
     ap.add_argument("--threads", type=int, default=1, help="torch threads (1: robust when other jobs share the CPU)")
     ap.add_argument("--out", type=Path, default=REPO / "benchmarks" / "results" / "translator" / "latency")
     ap.add_argument("--defaults-only", action="store_true", help="only the default-settings single and batched figures")
+    ap.add_argument("--compare", nargs="+", metavar="PRECISION", help="instead: the default settings at these "
+                    "precisions, interleaved (top answers against the first), e.g. float32 float16 int8 auto")
+    ap.add_argument("--rounds", type=int, default=3, help="--compare: rounds over the precisions")
+    ap.add_argument("--precision", default="auto", help="the default settings' precision replaced by this one "
+                    "(to compare precisions; the README's figures use auto)")
     args = ap.parse_args()
     import torch
     from tqdm import tqdm
@@ -120,6 +156,8 @@ def main() -> int:
     texts = [e.natural for e in examples][: args.n]
     out = {"model": str(args.model), "cpu": cpu_name(), "n": len(texts), "load_average_start": os.getloadavg(),
            "settings": []}
+    if args.compare:
+        return _write_comparison(args, out, compare(args.model, texts, examples, args.compare, args.rounds))
     # every setting runs twice: the lean forward pass and search (the default) and plain ``generate``
     settings = [] if args.defaults_only else [(b, d, lean) for b in args.beams for d in args.decodings
                                               for lean in (True, False)]
@@ -141,7 +179,7 @@ def main() -> int:
                                 "p90_ms": round(pct(ms, 0.9), 2), "mean_ms": round(statistics.mean(ms), 2)})
         bar.update(1)
     bar.close()
-    out["defaults"] = defaults(args.model, texts, examples)
+    out["defaults"] = defaults(args.model, texts, examples, args.precision)
     out["load_average_end"] = os.getloadavg()
     lines = ["| beam | decoding | path | p50 wall ms | p90 wall ms | p50 CPU ms (1 thread) | overhead vs none (p50 CPU) |",
              "|---|---|---|---|---|---|---|"] if out["settings"] else []
@@ -154,7 +192,8 @@ def main() -> int:
                      f"| {s['p50_cpu_ms']} | {over} |")
     d = out["defaults"]
     lines += [""] if lines else ["# Translator latency with default settings", ""]
-    lines += [f"| default settings (trie, beam 5, 1 thread, precision auto = {d['precision']}) | default | float32 |",
+    prec = f"precision auto = {d['precision']}" if args.precision == "auto" else f"precision {d['precision']}"
+    lines += [f"| default settings (trie, beam 5, 1 thread, {prec}) | default | float32 |",
               "|---|---|---|",
               f"| single command p50 wall | {d['single_p50_ms']} ms (p90 {d['single_p90_ms']}) | {d['float32_single_p50_ms']} ms |",
               f"| single command p50 CPU | {d['single_p50_cpu_ms']} ms | {d['float32_single_p50_cpu_ms']} ms |",
@@ -164,13 +203,35 @@ def main() -> int:
               f"{d['float32_batch_cmd_per_cpu_s']} commands/s |",
               f"| batched, beam 1 | {d['batch_beam1_cmd_per_s']} commands/s | |",
               f"| near ties decoded again in float32 (margin {d['recheck_margin']} nats) | "
-              f"{d['batch_rechecked_in_float32']} / {d['batch_n']} | |",
+              f"{d['batch_rechecked_in_float32']} / {d['batch_n']} (one at a time: "
+              f"{d['single_rechecked_in_float32']} / {len(texts)}) | |",
               f"| top answers equal to float32's | {d['top1_equal_to_float32']} | |",
               f"| exact match on golden-dev | {d['exact']} % | {d['float32_exact']} % |",
               f"| batched answers equal to one-at-a-time answers | {d['batch_agrees']} | |"]
     lines.append(f"\nModel {args.model.name}, {len(texts)} golden-dev commands one at a time, {args.threads} torch "
                  f"thread(s); {out['cpu']}; load average {out['load_average_start'][0]:.1f} → "
                  f"{out['load_average_end'][0]:.1f} (other jobs share the cores).")
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.with_suffix(".json").write_text(json.dumps(out, indent=2) + "\n")
+    args.out.with_suffix(".md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    return 0
+
+
+def _write_comparison(args, out: dict, rows: list[dict]) -> int:
+    out["comparison"], out["load_average_end"] = rows, os.getloadavg()
+    lines = ["# Translator precisions with default settings", "",
+             f"| precision | single p50 wall ms | single p50 CPU ms | batched commands/s | batched per CPU s "
+             f"| top answers equal to {rows[0]['precision_setting']}'s | exact % | rechecked in float32 |",
+             "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        name = r["precision_setting"] + (f" (= {r['precision']})" if r["precision_setting"] == "auto" else "")
+        lines.append(f"| {name} | {r['single_p50_ms']} | {r['single_p50_cpu_ms']} | {r['batch_cmd_per_s']} "
+                     f"| {r['batch_cmd_per_cpu_s']} | {r['top1_equal']} | {r['exact']} | {r['rechecked_in_float32']} |")
+    lines.append(f"\nModel {args.model.name}; trie, beam 5, 1 torch thread; {out['n']} golden-dev commands one at "
+                 f"a time, all {rows[0]['top1_equal'].split(' / ')[1]} batched (32 per batch; rechecked: in the last "
+                 f"round's batch); medians of {args.rounds} interleaved rounds; {out['cpu']}; load average "
+                 f"{out['load_average_start'][0]:.1f} → {out['load_average_end'][0]:.1f} (other jobs share the cores).")
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.with_suffix(".json").write_text(json.dumps(out, indent=2) + "\n")
     args.out.with_suffix(".md").write_text("\n".join(lines) + "\n")

@@ -21,4 +21,4 @@
     length_penalty: 0.0
     num_threads: 1            # torch threads (0 = torch's default); 1 is fastest on a busy 2-core CPU
     lean_decoding: true       # embedded model: own forward pass and search, not generate (same answers)
-    precision: auto           # auto: bfloat16 on AMX/AVX512-BF16 CPUs (near ties rechecked in float32), else float16 weights | float32 | bfloat16 | float16
+    precision: auto           # auto: bfloat16 on AMX/AVX512-BF16 CPUs, else int8 (near ties rechecked in float32) | float32 | bfloat16 | float16 | int8

@@ -179,17 +179,21 @@ class TranslatorConfig:
         "The embedded model decodes without generate (same answers, faster)", read_only=True))
     # The lean path's arithmetic.  bfloat16: oneDNN matmuls on packed weights, 2-5x faster than
     # float32 on CPUs with AMX/AVX512-BF16; alone it turned 0-4 top answers per Table I model
-    # (of 144-1,262), all near ties.  auto: there, bfloat16 with the near ties (the best two formulas
-    # within recheck_margin nats) decoded again in float32 at beams > 1.  float16: float16 Linear
-    # weights (fbgemm), float32 arithmetic, 1.6x faster on an AVX2-only CPU, top answers as float32's;
-    # auto picks it where there is no fast bfloat16 (float32 without fbgemm).
+    # (of 144-1,262), all near ties.  float16: float16 Linear weights (fbgemm), float32 arithmetic,
+    # 1.6x faster than float32 for one command on an AVX2-only CPU, top answers as float32's.  int8
+    # (lean_int8.py): int8 decoder Linear layers (fbgemm), float16-weight encoder, float32 elsewhere;
+    # alone it turned 0-2 top answers per golden-dev set (of 144-1,262), best two within 0.7 nats.  auto:
+    # bfloat16 where the CPU has fast bfloat16, else int8 where fbgemm's int8 linear works (else
+    # float16 weights, else float32); with bfloat16 and int8 the near ties (the best two formulas
+    # within recheck_margin nats) are decoded again in float32 at beams > 1.
     precision: str = field(default="auto", metadata=meta(
-        "Lean decoding arithmetic: auto (bfloat16 where the CPU has fast bfloat16, near ties rechecked "
-        "in float32; else float16 weights), float32, bfloat16, float16 (weights only, float32 arithmetic), "
-        "int8 (int8 weights and Linear inputs, fbgemm)",
+        "Lean decoding arithmetic: auto (bfloat16 where the CPU has fast bfloat16, else int8; their near ties "
+        "rechecked in float32), float32, bfloat16, float16 (weights only, float32 arithmetic), int8 (int8 "
+        "decoder weights and inputs, float16-weight encoder)",
         choices=["auto", "float32", "bfloat16", "float16", "int8"], read_only=True))
     # bfloat16 moved candidate scores by at most 0.27 nats on golden-dev (p99 0.1); 3-8% of commands
-    # are this close and take the float32 answer
+    # are this close and take the float32 answer.  int8: top-answer scores by at most 0.2 (p99 0.05),
+    # 1-3% of commands rechecked
     recheck_margin: float = field(default=0.5, metadata=meta(
         "auto precision: answers whose best two formulas are within this many nats are decoded again in float32",
         0.0, 100.0, read_only=True))

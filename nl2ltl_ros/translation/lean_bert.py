@@ -28,7 +28,8 @@ Precision (:func:`resolve_dtype`): float32; bfloat16, every Linear a oneDNN matm
 once at load (``_reorder_linear_weight``) with the GELU fused in, 2-5x faster than float32 with AMX
 (``F.linear`` in bfloat16 repacks the weights per call); float16, only the Linear weights halved
 (fbgemm's packed fp16 GEMM), float32 arithmetic: a step of a few rows is memory-bound on AVX2 (15 MB
-of float32 decoder weights); half the bytes: a beam-5 command 103 -> 63 ms CPU, same top answers.
+of float32 decoder weights); half the bytes: a beam-5 command 103 -> 63 ms CPU, same top answers; int8
+(:mod:`.lean_int8`), fbgemm int8 decoder Linear layers and a float16-weight encoder: 1.2x float16's batches.
 """
 
 from __future__ import annotations
@@ -77,9 +78,9 @@ def cpu_has_fast_bf16() -> bool:
 
 
 def resolve_dtype(precision: str) -> torch.dtype:
-    """``auto``: bfloat16 where :func:`cpu_has_fast_bf16` (measured on drone golden-dev: 2 of 1,262
-    top answers differ from float32, both near ties below the clarify threshold), else float16 weights
-    where :func:`fbgemm_fp16` (float32 arithmetic; top answers as float32's), else float32."""
+    """``auto``: bfloat16 where :func:`cpu_has_fast_bf16` (drone golden-dev: 2 of 1,262 top answers differ
+    from float32, near ties the translator rechecks in float32), else int8 where :func:`fbgemm_int8` (near
+    ties rechecked too; see lean_int8), else float16 weights where :func:`fbgemm_fp16`, else float32."""
     if precision not in PRECISIONS:
         raise ValueError(f"precision must be one of {PRECISIONS}, got {precision!r}")
     if precision == "auto":
@@ -104,22 +105,18 @@ class _Dense:
         elif dtype == torch.bfloat16 and _onednn_bf16():
             self.packed = torch.ops.mkldnn._reorder_linear_weight(self.w, None)
         elif dtype == torch.bfloat16:
-            # No oneDNN bfloat16 here: compute as oneDNN would (bfloat16 inputs and weights,
-            # float32 sums and GELU, one rounding at the end). F.linear in bfloat16 rounds
-            # before the GELU, which moved a probability by 0.15 on a random test model.
+            # No oneDNN bfloat16 here: compute as oneDNN would (bfloat16 inputs and weights, float32 sums and
+            # GELU, one rounding at the end); F.linear in bfloat16 rounds before the GELU (moved a probability by 0.15)
             self.emulated = (self.w.float(), self.b.float())
 
     def __call__(self, x: torch.Tensor) -> torch.Tensor:
-        if self.fp16 is not None:
-            y = torch.ops.quantized.linear_dynamic_fp16(x, self.fp16)
-            return F.gelu(y) if self.gelu else y
         if self.packed is not None:
             return torch.ops.mkldnn._linear_pointwise(x, self.packed, self.b, "gelu" if self.gelu else "none", [],
                                                       "none" if self.gelu else "")
         if self.emulated is not None:
             y = F.linear(x.float(), *self.emulated)
             return (F.gelu(y) if self.gelu else y).to(x.dtype)
-        y = F.linear(x, self.w, self.b)
+        y = F.linear(x, self.w, self.b) if self.fp16 is None else torch.ops.quantized.linear_dynamic_fp16(x, self.fp16)
         return F.gelu(y) if self.gelu else y
 
 
@@ -153,27 +150,23 @@ def _norm(x, ln):
     return torch.layer_norm(x, x.shape[-1:], ln[0], ln[1], ln[2])  # not F.layer_norm: its checks cost per call
 
 
-def _split(t: torch.Tensor, heads: int) -> torch.Tensor:
-    """(B, n, H) → (B, heads, n, d)."""
+def _split(t: torch.Tensor, heads: int) -> torch.Tensor:  # (B, n, H) → (B, heads, n, d)
     b, n, hid = t.shape
     return t.view(b, n, heads, hid // heads).transpose(1, 2)
 
 
-def _merge(t: torch.Tensor) -> torch.Tensor:
-    """(B, heads, n, d) → (B, n, H)."""
+def _merge(t: torch.Tensor) -> torch.Tensor:  # (B, heads, n, d) → (B, n, H)
     b, h, n, d = t.shape
     return t.transpose(1, 2).reshape(b, n, h * d)
 
 
-def _emb(emb, dtype) -> tuple:
-    """(word, position, token-type row 0, LayerNorm) of a BertEmbeddings module."""
+def _emb(emb, dtype) -> tuple:  # (word, position, token-type row 0, LayerNorm) of a BertEmbeddings module
     dtype = _act(dtype)
     return (emb.word_embeddings.weight.detach().to(dtype), emb.position_embeddings.weight.detach().to(dtype),
             emb.token_type_embeddings.weight[0].detach().to(dtype), _ln(emb.LayerNorm, dtype))
 
 
-def _embed(emb: tuple, ids: torch.Tensor, start: int) -> torch.Tensor:
-    """ids (B, n) at positions start.. → (B, n, H)."""
+def _embed(emb: tuple, ids: torch.Tensor, start: int) -> torch.Tensor:  # ids (B, n) at positions start.. → (B, n, H)
     return _norm(emb[0][ids] + emb[1][start : start + ids.shape[1]] + emb[2], emb[3])
 
 
@@ -183,7 +176,7 @@ class LeanBert2Bert:
 
     def __init__(self, model, dtype: torch.dtype = torch.float32):
         enc, dec = model.encoder, model.decoder
-        self.dtype = dtype  # float16: the Linear weights only (see _Dense); activations stay float32
+        self.dtype = dtype  # float16/int8: the Linear weights only (see _Dense, lean_int8); activations float32
         self._enc_emb, self._dec_emb = _emb(enc.embeddings, dtype), _emb(dec.bert.embeddings, dtype)
         self._enc = [_Layer(l, enc.config.num_attention_heads, False, dtype) for l in enc.encoder.layer]
         self._dec = [_Layer(l, dec.config.num_attention_heads, True, dtype) for l in dec.bert.encoder.layer]
@@ -191,8 +184,8 @@ class LeanBert2Bert:
         self._t = _Dense([head.transform.dense], dtype, gelu=True)
         self._tln = _ln(head.transform.LayerNorm, dtype)
         self._out = _Dense([head.decoder], dtype)
-        if dtype == torch.int8:  # built in float32 above, then its Linear weights quantised
-            to_int8(self)
+        if dtype == torch.int8:
+            to_int8(self)  # built in float32 above: its Linear layers repacked
 
     @staticmethod
     def supports(model) -> bool:

@@ -16,6 +16,14 @@ vocabulary stay float32 (``LeanBert2Bert`` builds float32 and :func:`to_int8` sw
 Because the input scale is shared by the rows of a call, a command's scores can move by a little with the
 commands batched beside it; ``precision: auto`` rechecks near ties in float32 (``recheck_margin``), which
 is what keeps its top answers as float32's.
+
+Measured (golden-dev, ``train`` defaults' models, trie, beam 5, 1 thread, AMD EPYC AVX2): int8 alone gave
+float32's top answer for 1,260 of 1,262 drone, 747 of 749 cleanup and 144 of 144 pick commands (the
+others' best two formulas within 0.7 nats), top-answer scores within 0.2 nats (p99 0.05); with the recheck
+(auto) all of them, 1-3% of the commands decoded twice.  Interleaved at load 3
+(``benchmarks/results/translator/latency_precisions.md``): one command p50 47 ms wall / 31.6 ms CPU
+against float16's 60 / 33.9 and float32's 89 / 64; batches 98.5 commands per CPU second against 82.6 and
+80.2 (auto, with its rechecks: 52 / 33.4 ms, 89.5).
 """
 
 from __future__ import annotations
@@ -29,19 +37,15 @@ import torch.nn.functional as F
 
 @functools.lru_cache(maxsize=1)
 def fbgemm_int8() -> bool:
-    """True when fbgemm's dynamic int8 linear works here (x86 torch builds)."""
+    """True when fbgemm's dynamic int8 linear works here (x86 torch builds; not measured elsewhere)."""
+    if "fbgemm" not in torch.backends.quantized.supported_engines:
+        return False
     try:
         w = torch.tensor([[1.0, -1.0], [0.5, 0.25]])
         y = Int8Linear(w, torch.zeros(2))(torch.tensor([[2.0, 1.0]]))
         return abs(float(y[0, 0]) - 1.0) < 0.05 and abs(float(y[0, 1]) - 1.25) < 0.05
     except (AttributeError, RuntimeError, NotImplementedError):
         return False
-
-
-def _engine() -> str:
-    """fbgemm (the AVX2/AVX512 kernels) where this build has it, else torch's current engine."""
-    engines = torch.backends.quantized.supported_engines
-    return "fbgemm" if "fbgemm" in engines else torch.backends.quantized.engine
 
 
 class Int8Linear:
@@ -55,14 +59,13 @@ class Int8Linear:
         before = torch.backends.quantized.engine
         with warnings.catch_warnings():  # quantized tensors are deprecated in torch 2.x; the ops still ship
             warnings.simplefilter("ignore")
-            torch.backends.quantized.engine = _engine()  # the packed weights keep the engine they were made for
+            torch.backends.quantized.engine = "fbgemm"  # packed weights keep the engine they were made for
             try:
                 q = torch.quantize_per_channel(w, scale, zero, 0, torch.qint8)
                 self.packed = torch.ops.quantized.linear_prepack(q, b.detach().float().contiguous())
             finally:
                 torch.backends.quantized.engine = before
         self.gelu = gelu
-        self.shape = tuple(w.shape)
 
     def __call__(self, x: torch.Tensor) -> torch.Tensor:
         y = torch.ops.quantized.linear_dynamic(x, self.packed, True)  # reduce_range: 7-bit inputs (AVX2)

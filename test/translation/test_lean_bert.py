@@ -133,11 +133,12 @@ def test_float16_weights_compute_the_float32_model(random_bert2bert):
 def test_precision_setting():
     import torch
 
-    from nl2ltl_ros.translation.lean_bert import cpu_has_fast_bf16, fbgemm_fp16, resolve_dtype
+    from nl2ltl_ros.translation.lean_bert import cpu_has_fast_bf16, fbgemm_fp16, fbgemm_int8, resolve_dtype
 
     assert resolve_dtype("float32") == torch.float32 and resolve_dtype("bfloat16") == torch.bfloat16
     assert resolve_dtype("float16") == torch.float16  # torch's x86 wheels ship fbgemm
-    want = torch.bfloat16 if cpu_has_fast_bf16() else torch.float16 if fbgemm_fp16() else torch.float32
+    want = (torch.bfloat16 if cpu_has_fast_bf16() else torch.int8 if fbgemm_int8()
+            else torch.float16 if fbgemm_fp16() else torch.float32)
     assert resolve_dtype("auto") == want
     with pytest.raises(ValueError, match="precision"):
         resolve_dtype("fp16")
@@ -167,13 +168,14 @@ def test_float16_translator_gives_the_float32_answers(tiny_embedded):
 def test_auto_precision_takes_float32_answers_for_near_ties(tiny_embedded):
     """auto: the bfloat16 answer, except where its two best formulas are within recheck_margin nats:
     then the float32 answer (the command is decoded again in float32)."""
-    from nl2ltl_ros.translation.lean_bert import cpu_has_fast_bf16, fbgemm_fp16
+    from nl2ltl_ros.translation.lean_bert import cpu_has_fast_bf16, fbgemm_fp16, fbgemm_int8
 
     out, _ = tiny_embedded
     cfg = dict(beam_size=4, top_k=4, confidence_threshold=0.0)
-    if not cpu_has_fast_bf16():  # float16 weights (float32 where no fbgemm), no recheck
+    if not cpu_has_fast_bf16():  # int8, rechecked as here (test_lean_int8); else float16 weights or float32, no recheck
         auto = Translator.load(out, TranslatorConfig(**cfg))
-        assert auto.precision == ("float16" if fbgemm_fp16() else "float32") and auto._recheck is None
+        want = "int8" if fbgemm_int8() else "float16" if fbgemm_fp16() else "float32"
+        assert auto.precision == want and (auto._recheck is None) == (want != "int8")
         return
     texts = COMMANDS + ["go to the red room", "the orange room then landmark 2", "avoid the green room"]
     ref = Translator.load(out, TranslatorConfig(**cfg, precision="float32"))
