@@ -102,7 +102,8 @@ def test_first_beam_step_runs_one_row_per_command(random_bert2bert):
 def test_translate_batch_decodes_a_repeated_command_once(tiny_embedded):
     from nl2ltl_ros.translation import Translator, TranslatorConfig
 
-    tr = Translator.load(tiny_embedded[0], TranslatorConfig(beam_size=3, top_k=3))
+    # float32: auto's near-tie recheck (bfloat16, int8) would decode some commands a second time
+    tr = Translator.load(tiny_embedded[0], TranslatorConfig(beam_size=3, top_k=3, precision="float32"))
     seen = []
     decode = tr._decode
     tr._decode = lambda inputs, lean=None: seen.extend(inputs) or decode(inputs, lean)
