@@ -211,11 +211,7 @@ def main() -> int:
     lines.append(f"\nModel {args.model.name}, {len(texts)} golden-dev commands one at a time, {args.threads} torch "
                  f"thread(s); {out['cpu']}; load average {out['load_average_start'][0]:.1f} → "
                  f"{out['load_average_end'][0]:.1f} (other jobs share the cores).")
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.with_suffix(".json").write_text(json.dumps(out, indent=2) + "\n")
-    args.out.with_suffix(".md").write_text("\n".join(lines) + "\n")
-    print("\n".join(lines))
-    return 0
+    return _write(args, out, lines)
 
 
 def _write_comparison(args, out: dict, rows: list[dict]) -> int:
@@ -232,6 +228,11 @@ def _write_comparison(args, out: dict, rows: list[dict]) -> int:
                  f"a time, all {rows[0]['top1_equal'].split(' / ')[1]} batched (32 per batch; rechecked: in the last "
                  f"round's batch); medians of {args.rounds} interleaved rounds; {out['cpu']}; load average "
                  f"{out['load_average_start'][0]:.1f} → {out['load_average_end'][0]:.1f} (other jobs share the cores).")
+    return _write(args, out, lines)
+
+
+def _write(args, out: dict, lines: list) -> int:
+    """The figures as ``<out>.json`` and the table as ``<out>.md``, and the table on stdout."""
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.with_suffix(".json").write_text(json.dumps(out, indent=2) + "\n")
     args.out.with_suffix(".md").write_text("\n".join(lines) + "\n")

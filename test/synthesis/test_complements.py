@@ -33,9 +33,11 @@ def _outputs(domain, formula, n=40, seeds=range(6)):
     return out
 
 
-def kept_colours(text: str) -> set[str]:
-    """The colours a pick command asks for: the ones it names, or all but the ones it excepts."""
-    w = [OTHER_NAMES.get(t, t) for t in text.replace(",", " , ").replace(".", " . ").split()]
+def kept_colours(text: str, other_names: dict = None) -> set[str]:
+    """The colours a pick command asks for: the ones it names, or all but the ones it excepts
+    (``other_names``: name → the colour it stands for; default pick.yaml's)."""
+    names = OTHER_NAMES if other_names is None else other_names
+    w = [names.get(t, t) for t in text.replace(",", " , ").replace(".", " . ").split()]
     named = [(i, c) for i, c in enumerate(w) if c in PICK_COLOURS]
     excluded = {c for i, c in named if EXCLUDERS & set(w[max(0, i - 4): i])}
     if excluded:

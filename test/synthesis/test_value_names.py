@@ -23,23 +23,14 @@ from nl2ltl_ros.synthesis import phrasebook
 from nl2ltl_ros.synthesis.paraphrase.rules import RulesConfig, RulesParaphraser
 from nl2ltl_ros.synthesis.realise import RandomChoice, Realiser
 
-COLOURS = {"red", "blue", "yellow", "green"}
-EXCLUDERS = {"not", "non", "but", "except", "other", "than", "leave", "leaving", "ignore", "ignoring",
-             "skip", "skipping", "unless", "apart", "save", "touch", "isn't"}
+from test_complements import PICK_COLOURS as COLOURS  # the one colour oracle, shared
+from test_complements import kept_colours
+
 PICK_APS = {"A": None, "R": "red", "B": "blue", "Y": "yellow", "C": "green"}
 
 
 def _pick_data() -> dict:
     return yaml.safe_load((domains_dir() / "pick.yaml").read_text(encoding="utf-8"))
-
-
-def kept(text: str, names: dict[str, str]) -> set[str]:
-    w = [names.get(t, t) for t in text.replace(",", " , ").replace(".", " . ").split()]
-    named = [(i, c) for i, c in enumerate(w) if c in COLOURS]
-    excluded = {c for i, c in named if EXCLUDERS & set(w[max(0, i - 4): i])}
-    if excluded:
-        return COLOURS - excluded
-    return {c for _, c in named} or set(COLOURS)
 
 
 @pytest.fixture(scope="module")
@@ -91,7 +82,7 @@ def test_pick_says_orange_for_red_sometimes_and_the_colours_keep_their_meaning(p
     for row in pick_rows:
         excluded = PICK_APS[row["raw"].split()[-1]]
         expected = COLOURS - {excluded} if excluded else COLOURS
-        assert kept(row["natural"], names) == expected, row
+        assert kept_colours(row["natural"], names) == expected, row
         words = set(re.findall(r"[a-z']+", row["natural"]))
         alias = words & set(names)
         assert not (alias and "red" in words), f"one name per command: {row['natural']}"

@@ -177,20 +177,29 @@ def test_auto_precision_takes_float32_answers_for_near_ties(tiny_embedded):
         want = "int8" if fbgemm_int8() else "float16" if fbgemm_fp16() else "float32"
         assert auto.precision == want and (auto._recheck is None) == (want != "int8")
         return
-    texts = COMMANDS + ["go to the red room", "the orange room then landmark 2", "avoid the green room"]
-    ref = Translator.load(out, TranslatorConfig(**cfg, precision="float32"))
     half = Translator.load(out, TranslatorConfig(**cfg, precision="bfloat16"))
-    halves = [half.translate(t) for t in texts]
-    gaps = [r.candidates[0].score - r.candidates[1].score if len(r.candidates) > 1 else 1e9 for r in halves]
+    check_near_tie_recheck(out, cfg, RECHECK_TEXTS, [half.translate(t) for t in RECHECK_TEXTS], "bfloat16")
+
+
+RECHECK_TEXTS = COMMANDS + ["go to the red room", "the orange room then landmark 2", "avoid the green room"]
+
+
+def check_near_tie_recheck(out, cfg: dict, texts: list, reduced: list, precision: str) -> Translator:
+    """``auto`` (resolving to ``precision``) with a recheck margin put in the widest split of the
+    best-two gaps of the reduced-precision answers ``reduced`` to ``texts`` gives float32's answer exactly below it and the reduced
+    answer above it; the translator it checked is returned."""
+    ref = Translator.load(out, TranslatorConfig(**cfg, precision="float32"))
+    gaps = [r.candidates[0].score - r.candidates[1].score if len(r.candidates) > 1 else 1e9 for r in reduced]
     ordered = sorted(g for g in gaps if g < 50)  # not the gaps to unfinished (-1e9) beams
     assert len(ordered) >= 2
     cut = max(range(1, len(ordered)), key=lambda i: ordered[i] - ordered[i - 1])  # widest split of the gaps
     margin = (ordered[cut - 1] + ordered[cut]) / 2
     auto = Translator.load(out, TranslatorConfig(**cfg, recheck_margin=margin))
-    assert auto.precision == "bfloat16"
-    for text, gap, h in zip(texts, gaps, halves):
+    assert auto.precision == precision
+    for text, gap, h in zip(texts, gaps, reduced):
         want = ref.translate(text) if gap < margin else h
         got = auto.translate(text)
         assert (got.raw, [c.text for c in got.candidates]) == (want.raw, [c.text for c in want.candidates]), text
         assert got.confidence == pytest.approx(want.confidence, abs=1e-6)
     assert auto.rechecked == sum(g < margin for g in gaps) > 0
+    return auto

@@ -12,6 +12,8 @@ from nl2ltl_ros.translation.decoding import greedy_lean
 from nl2ltl_ros.translation.lean_bert import LeanBert2Bert, resolve_dtype
 from nl2ltl_ros.translation.lean_int8 import Int8Linear, fbgemm_int8
 
+from .test_lean_bert import check_near_tie_recheck
+
 torch = pytest.importorskip("torch")
 needs_int8 = pytest.mark.skipif(not fbgemm_int8(), reason="no fbgemm int8 linear in this torch build")
 
@@ -127,23 +129,11 @@ def test_int8_translator_and_its_near_tie_recheck(tiny_embedded, monkeypatch):
     out, _ = tiny_embedded
     cfg = dict(beam_size=4, top_k=4, confidence_threshold=0.0)
     texts = COMMANDS + ["go to the red room", "the orange room then landmark 2", "avoid the green room"]
-    ref = Translator.load(out, TranslatorConfig(**cfg, precision="float32"))
     q = Translator.load(out, TranslatorConfig(**cfg, precision="int8"))
     assert q.precision == "int8" and q._recheck is None
     assert Translator.load(out, TranslatorConfig(beam_size=1, top_k=1)).precision == "int8"
     alone = [q.translate(t) for t in texts]
     for a, b in zip(alone, q.translate_batch(texts)):  # the batched search gives the same formulas
         assert a.raw == b.raw
-    gaps = [r.candidates[0].score - r.candidates[1].score if len(r.candidates) > 1 else 1e9 for r in alone]
-    ordered = sorted(g for g in gaps if g < 50)  # not the gaps to unfinished (-1e9) beams
-    assert len(ordered) >= 2
-    cut = max(range(1, len(ordered)), key=lambda i: ordered[i] - ordered[i - 1])  # widest split of the gaps
-    margin = (ordered[cut - 1] + ordered[cut]) / 2
-    auto = Translator.load(out, TranslatorConfig(**cfg, recheck_margin=margin))
-    assert auto.precision == "int8" and auto._recheck is not None and auto._recheck.dtype == torch.float32
-    for text, gap, h in zip(texts, gaps, alone):
-        want = ref.translate(text) if gap < margin else h
-        got = auto.translate(text)
-        assert (got.raw, [c.text for c in got.candidates]) == (want.raw, [c.text for c in want.candidates]), text
-        assert got.confidence == pytest.approx(want.confidence, abs=1e-6)
-    assert auto.rechecked == sum(g < margin for g in gaps) > 0
+    auto = check_near_tie_recheck(out, cfg, texts, alone, "int8")
+    assert auto._recheck is not None and auto._recheck.dtype == torch.float32
