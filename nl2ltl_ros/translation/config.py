@@ -13,8 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Optional
 
-from ..config_meta import meta
-from ..config_meta import documented
+from ..config_meta import documented, meta
 from ..config_meta import problems as range_problems
 
 

@@ -178,14 +178,15 @@ class LeanBert2Bert:
         enc, dec = model.encoder, model.decoder
         self.dtype = dtype  # float16/int8: the Linear weights only (see _Dense, lean_int8); activations float32
         self._enc_emb, self._dec_emb = _emb(enc.embeddings, dtype), _emb(dec.bert.embeddings, dtype)
-        self._enc = [_Layer(l, enc.config.num_attention_heads, False, dtype) for l in enc.encoder.layer]
+        enc_dtype = torch.float16 if dtype == torch.int8 else dtype  # int8: float16-weight encoder (see lean_int8)
+        self._enc = [_Layer(l, enc.config.num_attention_heads, False, enc_dtype) for l in enc.encoder.layer]
         self._dec = [_Layer(l, dec.config.num_attention_heads, True, dtype) for l in dec.bert.encoder.layer]
         head = dec.cls.predictions
         self._t = _Dense([head.transform.dense], dtype, gelu=True)
         self._tln = _ln(head.transform.LayerNorm, dtype)
         self._out = _Dense([head.decoder], dtype)
         if dtype == torch.int8:
-            to_int8(self)  # built in float32 above: its Linear layers repacked
+            to_int8(self)  # the decoder built in float32 above: its Linear layers repacked
 
     @staticmethod
     def supports(model) -> bool:

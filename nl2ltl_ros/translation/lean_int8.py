@@ -11,7 +11,8 @@ the input ``x`` (all rows of the call together) is quantised to 7-bit unsigned i
 and zero point from its min and max (``reduce_range``: AVX2's 8-bit multiply-adds would saturate on full
 8-bit inputs), the product is summed in int32 and scaled back to float32, then the float32 bias (and GELU)
 are applied.  LayerNorm, softmax, attention, the embeddings and the output projection to the label
-vocabulary stay float32 (``LeanBert2Bert`` builds float32 and :func:`to_int8` swaps the Linear layers).
+vocabulary stay float32 (``LeanBert2Bert`` builds the decoder in float32 and :func:`to_int8` swaps its
+Linear layers; the encoder it builds with float16 weights).
 
 Because the input scale is shared by the rows of a call, a command's scores can move by a little with the
 commands batched beside it; ``precision: auto`` rechecks near ties in float32 (``recheck_margin``), which
@@ -78,20 +79,16 @@ def _swap(dense) -> Int8Linear:
 
 
 def to_int8(lean) -> None:
-    """Make a float32 ``LeanBert2Bert`` the int8 one, in place: the decoder layers' Linear layers
-    (projections, cross-attention, feed-forward) and the LM head's transform become int8; the encoder's
-    become float16 weights (fbgemm, float32 arithmetic, as precision float16), and the output
-    projection onto the (few dozen) label words stays float32, so scores are not rounded last.
+    """Make the decoder of a ``LeanBert2Bert`` built for int8 int8, in place: the decoder layers' Linear
+    layers (projections, cross-attention, feed-forward) and the LM head's transform become int8.  The
+    encoder is built with float16 weights (fbgemm, float32 arithmetic, as precision float16), and the
+    output projection onto the (few dozen) label words stays float32, so scores are not rounded last.
 
     Not the encoder in int8: it runs once per command over all its tokens (a padded batch: all its
     commands' tokens) with one input scale per call, and its feed-forward inputs have outlier channels
     (up to 24 against a median of 0.3 measured on pick); int8 there moved top-answer scores by up to
     1.9 nats and turned 5 of 144 pick answers, against 1 with the decoder alone (0.14 nats), for 10%
     more speed."""
-    for layer in lean._enc:
-        for name in ("qkv", "o", "ff1", "ff2"):
-            dense = getattr(layer, name)  # lean_bert._Dense: its float16 branch runs when .fp16 is set
-            dense.fp16 = torch.ops.quantized.linear_prepack_fp16(dense.w, dense.b)
     for layer in lean._dec:
         for name in ("qkv", "o", "cq", "ckv", "co", "ff1", "ff2"):
             setattr(layer, name, _swap(getattr(layer, name)))
