@@ -85,6 +85,7 @@ class TokenConstraint:
         self._allowed: dict[TokenState, frozenset] = {}
         self._by_prefix: dict[tuple, Optional[TokenState]] = {(): self._start}
         self._mask_rows: dict = {}  # prefix -> its row of allowed_mask
+        self._forced: dict[tuple, tuple] = {}  # prefix -> forced_run(prefix)
         self._mask_vocab = 0
 
     def start(self) -> TokenState:
@@ -178,6 +179,23 @@ class TokenConstraint:
                 self._mask_rows[prefix] = row
             rows.append(row)
         return torch.stack(rows)
+
+    def forced_run(self, prefix: tuple) -> tuple:
+        """The tokens that must follow the generated ``prefix``, one allowed at a time, up to the first
+        choice (EOS excluded: it ends the hypothesis).  The lean beam search feeds such a run in one
+        decoder step instead of one step per token.  Cached per prefix, like the masks."""
+        run = self._forced.get(prefix)
+        if run is None:
+            state, out = self.state_for(prefix), []
+            while state is not None and not state.done:
+                allowed = self.allowed_next(state)
+                if len(allowed) != 1 or self.codec.eos_id in allowed:
+                    break
+                (token,) = allowed
+                out.append(token)
+                state = self.append(state, token)
+            run = self._forced[prefix] = tuple(out)
+        return run
 
     def prefix_allowed_tokens_fn(self, skip: int = 1) -> Callable:
         """For ``generate``: ``skip`` leading tokens (the decoder start) are ignored."""

@@ -98,9 +98,24 @@ def greedy_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Op
     return [(out, score)]
 
 
+def _forced_feed(constraint: TokenConstraint, running, cur_len: int, live, limit: int):
+    """(k, m) tokens the constraint forces next on every live row (the first ``m`` of each row's forced
+    run, ``m`` the shortest among them and at most ``limit``; rows that cannot win get copies), or None."""
+    import torch
+
+    rows = range(running.shape[0]) if live is None else live.tolist()
+    runs = {r: constraint.forced_run(tuple(running[r, 1:cur_len].tolist())) for r in rows}
+    m = min(min(len(run) for run in runs.values()), limit)
+    if m <= 0:
+        return None
+    some = next(iter(runs.values()))[:m]
+    return torch.tensor([list(runs.get(r, some)[:m]) for r in range(running.shape[0])], dtype=torch.long)
+
+
 @_inference
 def beam_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Optional[TokenConstraint],
-              beam_size: int, max_new_tokens: int, max_source_tokens: int) -> list[tuple[list[int], float]]:
+              beam_size: int, max_new_tokens: int, max_source_tokens: int,
+              forced_runs: bool = True) -> list[tuple[list[int], float]]:
     """One command, beam search over :class:`~.lean_bert.LeanBert2Bert`: ``generate``'s beam search
     (length penalty 0, ``early_stopping=False``) step for step, so the same beams with the same scores.
 
@@ -108,6 +123,13 @@ def beam_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Opti
     (disallowed tokens at −∞); those ending in EOS or at the length limit compete for the ``k``
     finished slots (only if among the best ``k``), the best ``k`` others keep running.  It stops when
     no running hypothesis can beat the worst finished one (scores only fall) or nothing can continue.
+
+    ``forced_runs``: when the constraint allows one token next on every live hypothesis (a word's
+    remaining pieces, a bracket the formula set implies: about half the steps on drone golden-dev), the
+    search cannot choose, so one decoder call feeds the whole run (``lean.step`` with ``(k, 1 + m)``
+    tokens) and the next ``m + 1`` steps of the bookkeeping read its distributions.  Each live
+    hypothesis has exactly one finite continuation in such a step, so it keeps its one child and the
+    beams only permute (tracked, and applied to the cache once the run is read).
     """
     import torch
 
@@ -124,10 +146,20 @@ def beam_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Opti
     fin_scores, fin_flag = torch.full((k,), neg), torch.zeros(k, dtype=torch.bool)
     top_k_mask = torch.arange(2 * k) < k
     improvable, cur_len = True, 1
+    dists, perm, at = None, None, 0  # a forced run's distributions (k, 1 + m, V), row map, next to read
     while True:
         first = cur_len == 1  # the k rows are still copies: step one
-        live = None if first else torch.nonzero(run_scores > neg / 2).flatten()  # beams that can still win
-        logp = lean.step(state, running[:1 if first else k, cur_len - 1], live)  # (k or 1, V)
+        if dists is None:
+            live = None if first else torch.nonzero(run_scores > neg / 2).flatten()  # beams that can still win
+            feed = running[:1 if first else k, cur_len - 1]
+            ahead = None if first or constraint is None or not forced_runs else \
+                _forced_feed(constraint, running, cur_len, live, max_length - cur_len - 1)
+            if ahead is None:
+                logp = lean.step(state, feed, live)  # (k or 1, V)
+            else:
+                dists, perm, at = lean.step(state, torch.cat([feed[:, None], ahead], 1), live), torch.arange(k), 0
+        if dists is not None:
+            logp, at = dists[perm, at], at + 1
         if constraint is not None:
             prefixes = [tuple(r) for r in running[:1 if first else k, 1:cur_len].tolist()]
             logp = logp + constraint.allowed_mask(prefixes, logp.shape[1])
@@ -148,7 +180,13 @@ def beam_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Opti
         finished = torch.cat([finished, cand])[best]
         fin_scores = torch.cat([fin_scores, offer])[best]
         fin_flag = torch.cat([fin_flag, just_done])[best]
-        state.reorder(rows if not first else torch.zeros_like(rows))
+        if dists is None:
+            state.reorder(rows if not first else torch.zeros_like(rows))
+        else:
+            perm = perm[rows]
+            if at == dists.shape[1]:  # the run is read: its cache rows into the beams' order
+                state.reorder(perm)
+                dists = None
         cur_len += 1
         worst = torch.where(fin_flag, fin_scores.min(), torch.tensor(neg))
         improvable = improvable and bool(torch.any(run_scores[0] > worst))

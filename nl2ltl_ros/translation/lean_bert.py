@@ -21,8 +21,8 @@ Formulation (per layer, post-LN, as in BERT)::
 with ``x`` of shape (B, n, H), the encoder states ``h`` of shape (N, S, H), and Attn
 the scaled dot-product over ``heads`` heads.  Keys and values are kept split by
 head, (B, heads, t, d), so a step does not re-split them.  The decoder's
-self-attention keys/values grow by one row per step (causality comes free: only
-the past is cached).  ``test_lean_bert`` checks tokens and scores against ``generate``.
+self-attention keys/values grow by one row per fed token (causality comes free for one token:
+only the past is cached; a step that feeds ``n`` tokens at once masks each from the ones after it).  ``test_lean_bert`` checks tokens and scores against ``generate``.
 
 Precision (:func:`resolve_dtype`): float32; bfloat16, every Linear a oneDNN matmul on weights packed
 once at load (``_reorder_linear_weight``) with the GELU fused in, 2-5x faster than float32 with AMX
@@ -42,6 +42,7 @@ import torch
 import torch.nn.functional as F
 
 from .lean_int8 import fbgemm_int8, to_int8
+from .lean_state import LeanDecodingState
 
 PRECISIONS = ("auto", "float32", "bfloat16", "float16", "int8")
 
@@ -230,6 +231,8 @@ class LeanBert2Bert:
     def step(self, state: "LeanDecodingState", tokens: torch.Tensor, live: Optional[torch.Tensor] = None
              ) -> torch.Tensor:
         """Feed ``tokens (B,)`` at the next position; log-probabilities (B, vocab) of what follows.
+        ``tokens (B, n)`` feeds ``n`` tokens per row at once (known ones, e.g. a run the constraint
+        forces): log-probabilities (B, n, vocab) after each, as ``n`` one-token steps would give.
         ``live``: the indices of the rows whose distributions are needed (default all).  The others are
         beams that can no longer win (score −∞ or about −1e9): no matrix product runs for them, their
         log-probabilities are 0 and their cache rows hold no meaning (no live row reads them)."""
@@ -240,9 +243,12 @@ class LeanBert2Bert:
 
     def _step(self, state: "LeanDecodingState", tokens: torch.Tensor, live: Optional[torch.Tensor] = None
               ) -> torch.Tensor:
-        x = _embed(self._dec_emb, tokens[:, None], state.length)  # (B, 1, H)
-        b = x.shape[0]
+        one = tokens.dim() == 1
+        x = _embed(self._dec_emb, tokens[:, None] if one else tokens, state.length)  # (B, n, H)
+        b, n = x.shape[:2]
         sub = None if live is None or len(live) == b else live
+        # n > 1: token i sees the cache and new tokens 0..i (True = may attend)
+        causal = None if n == 1 else torch.ones(n, state.length + n, dtype=torch.bool).tril(state.length)
 
         def rows(f, x):  # f(x) on the live rows only: zeros elsewhere
             if sub is None:
@@ -251,49 +257,16 @@ class LeanBert2Bert:
             return y.new_zeros((b,) + y.shape[1:]).index_copy_(0, sub, y)
 
         for i, L in enumerate(self._dec):
-            q, k, v = rows(L.qkv, x).view(b, 3, L.heads, 1, -1).unbind(1)  # each (B, heads, 1, d)
+            q, k, v = rows(L.qkv, x).view(b, n, 3, L.heads, -1).permute(2, 0, 3, 1, 4).unbind(0)  # (B, heads, n, d)
             k, v = state.append(i, k, v)
-            x = _norm(x + rows(L.o, F.scaled_dot_product_attention(q, k, v).reshape(b, 1, -1)), L.ln1)
-            # a command's rows all read the same encoder states: its k rows are one query block
+            a = F.scaled_dot_product_attention(q, k, v, attn_mask=causal)
+            x = _norm(x + rows(L.o, a.transpose(1, 2).reshape(b, n, -1)), L.ln1)
+            # a command's rows all read the same encoder states: its k·n queries are one block
             ck, cv = state.cross[i]  # (N, heads, S, d)
-            q = rows(L.cq, x).view(ck.shape[0], -1, L.heads, ck.shape[-1]).transpose(1, 2)  # (N, heads, k, d)
+            q = rows(L.cq, x).view(ck.shape[0], -1, L.heads, ck.shape[-1]).transpose(1, 2)  # (N, heads, k·n, d)
             c = F.scaled_dot_product_attention(q, ck, cv, attn_mask=state.cross_mask)
-            x = _norm(x + rows(L.co, c.transpose(1, 2).reshape(b, 1, -1)), L.ln2)
+            x = _norm(x + rows(L.co, c.transpose(1, 2).reshape(b, n, -1)), L.ln2)
             x = _norm(x + rows(lambda h: L.ff2(L.ff1(h)), x), L.ln3)
-        state.length += 1
-        return rows(lambda h: self._out(_norm(self._t(h), self._tln))[:, 0].float().log_softmax(-1), x)
-
-
-class LeanDecodingState:
-    """Cross-attention keys/values (N, heads, S, d) of N commands with their padding mask, and the
-    self-attention cache (B, heads, t, d) of their B = N·k rows (command-major)."""
-
-    def __init__(self, cross: list, cross_mask: Optional[torch.Tensor] = None, rows_per_command: Optional[int] = None):
-        self.cross = cross
-        self.cross_mask = cross_mask  # (N, 1, 1, S), None when unpadded (one command)
-        self.rows_per_command = rows_per_command  # None: one command, all rows are its hypotheses
-        self.keys: list[Optional[torch.Tensor]] = [None] * len(cross)
-        self.values: list[Optional[torch.Tensor]] = [None] * len(cross)
-        self.length = 0
-
-    def append(self, i: int, k: torch.Tensor, v: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """Layer ``i``'s cache grown by this step's keys/values (B, heads, 1, d) → (B, heads, t, d)."""
-        if self.keys[i] is not None:
-            k, v = torch.cat([self.keys[i], k], dim=2), torch.cat([self.values[i], v], dim=2)
-        self.keys[i], self.values[i] = k, v
-        return k, v
-
-    def reorder(self, rows: torch.Tensor, cache_rows: Optional[torch.Tensor] = None) -> None:
-        """Keep the hypotheses ``rows (B,)`` (indices among the command-major rows) that survive a beam
-        step, in their new order (a batch also drops the rows of finished commands this way).
-        ``cache_rows``: the cache row of each when the cache holds fewer rows than that (after a first
-        step that ran one row per command, as its k rows were still copies); default ``rows``."""
-        if self.rows_per_command is not None:  # a batch: keep the encoder states of the commands that stay
-            k = self.rows_per_command
-            commands = rows.view(-1, k)[:, 0] // k
-            if len(commands) != self.cross[0][0].shape[0]:
-                self.cross = [(ck.index_select(0, commands), cv.index_select(0, commands)) for ck, cv in self.cross]
-                self.cross_mask = self.cross_mask.index_select(0, commands)
-        idx = rows if cache_rows is None else cache_rows
-        self.keys = [None if k is None else k.index_select(0, idx) for k in self.keys]
-        self.values = [None if v is None else v.index_select(0, idx) for v in self.values]
+        state.length += n
+        logp = rows(lambda h: self._out(_norm(self._t(h), self._tln)).float().log_softmax(-1), x)  # (B, n, V)
+        return logp[:, 0] if one else logp
