@@ -159,12 +159,12 @@ class TokenConstraint:
         self._by_prefix[prefix] = state
         return state
 
-    def allowed_mask(self, prefixes: list, vocab: int):
-        """(len(prefixes), vocab) float tensor: 0 where a token may follow each generated token
-        prefix, −inf elsewhere; a prefix that left the language may only end (EOS or pad), as in
-        :meth:`prefix_allowed_tokens_fn`.  The lean searches add it to the step's log-probabilities.
-        Each prefix's mask row is cached, so a step is a dict lookup per row and one stack."""
-        import torch
+    def allowed_mask(self, prefixes: list, vocab: int, as_numpy: bool = False):
+        """(len(prefixes), vocab) float32 tensor (``as_numpy``: array): 0 where a token may follow each
+        generated token prefix, −inf elsewhere; a prefix that left the language may only end (EOS or
+        pad), as in :meth:`prefix_allowed_tokens_fn`.  The lean searches add it to the step's
+        log-probabilities.  Each prefix's mask row is cached, so a step is a dict lookup per row and one stack."""
+        import numpy as np
 
         if vocab != self._mask_vocab or len(self._mask_rows) * vocab > 50_000_000:  # bound the memory (~200 MB)
             self._mask_rows, self._mask_vocab = {}, vocab
@@ -174,11 +174,15 @@ class TokenConstraint:
             if row is None:
                 s = self.state_for(prefix)
                 allowed = sorted(self.allowed_next(s)) if s is not None else [self.codec.eos_id, self.codec.pad_id]
-                row = torch.full((vocab,), float("-inf"))
+                row = np.full(vocab, -np.inf, dtype=np.float32)
                 row[allowed] = 0.0
                 self._mask_rows[prefix] = row
             rows.append(row)
-        return torch.stack(rows)
+        if as_numpy:
+            return np.stack(rows)
+        import torch
+
+        return torch.from_numpy(np.stack(rows))
 
     def forced_run(self, prefix: tuple) -> tuple:
         """The tokens that must follow the generated ``prefix``, one allowed at a time, up to the first

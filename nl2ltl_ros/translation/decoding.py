@@ -101,7 +101,7 @@ def greedy_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Op
 def _forced_feed(constraint: TokenConstraint, running, cur_len: int, live, limit: int):
     """(k, m) tokens the constraint forces next on every live row (the first ``m`` of each row's forced
     run, ``m`` the shortest among them and at most ``limit``; rows that cannot win get copies), or None."""
-    import torch
+    import numpy as np
 
     rows = range(running.shape[0]) if live is None else live.tolist()
     runs = {r: constraint.forced_run(tuple(running[r, 1:cur_len].tolist())) for r in rows}
@@ -109,7 +109,14 @@ def _forced_feed(constraint: TokenConstraint, running, cur_len: int, live, limit
     if m <= 0:
         return None
     some = next(iter(runs.values()))[:m]
-    return torch.tensor([list(runs.get(r, some)[:m]) for r in range(running.shape[0])], dtype=torch.long)
+    return np.array([runs.get(r, some)[:m] for r in range(running.shape[0])], dtype=np.int64)
+
+
+def _best(scores, n: int):
+    """Indices of the ``n`` highest of ``scores``, highest first (ties: the lower index first)."""
+    import numpy as np
+
+    return np.argsort(-scores, kind="stable")[:n]
 
 
 @_inference
@@ -123,6 +130,8 @@ def beam_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Opti
     (disallowed tokens at −∞); those ending in EOS or at the length limit compete for the ``k``
     finished slots (only if among the best ``k``), the best ``k`` others keep running.  It stops when
     no running hypothesis can beat the worst finished one (scores only fall) or nothing can continue.
+    The bookkeeping runs on float32 numpy arrays of a few dozen entries (torch's per-op cost there was
+    a sixth of a command's time); only the decoder steps are torch.
 
     ``forced_runs``: when the constraint allows one token next on every live hypothesis (a word's
     remaining pieces, a bracket the formula set implies: about half the steps on drone golden-dev), the
@@ -131,65 +140,68 @@ def beam_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Opti
     hypothesis has exactly one finite continuation in such a step, so it keeps its one child and the
     beams only permute (tracked, and applied to the cache once the run is read).
     """
+    import numpy as np
     import torch
 
-    k, neg = beam_size, -1.0e9
+    k, neg = beam_size, np.float32(-1.0e9)
     max_length = max_new_tokens + 1  # with the decoder start token, as ``generate`` counts
     ids = tokenizer(text, truncation=True, max_length=max_source_tokens, return_tensors="pt")["input_ids"][0]
     state = lean.start(ids)
     fill = codec.pad_id or codec.eos_id  # what ``generate`` fills unwritten positions with
-    running = torch.full((k, max_length), fill, dtype=torch.long)
+    running = np.full((k, max_length), fill, dtype=np.int64)
     running[:, 0] = codec.start_id
-    finished = running.clone()
-    run_scores = torch.full((k,), neg)
+    finished = running.copy()
+    run_scores = np.full(k, neg, dtype=np.float32)
     run_scores[0] = 0.0  # one live hypothesis at first, so the k beams do not start as copies
-    fin_scores, fin_flag = torch.full((k,), neg), torch.zeros(k, dtype=torch.bool)
-    top_k_mask = torch.arange(2 * k) < k
+    fin_scores, fin_flag = np.full(k, neg, dtype=np.float32), np.zeros(k, dtype=bool)
+    top_k_mask = np.arange(2 * k) < k
     improvable, cur_len = True, 1
     dists, perm, at = None, None, 0  # a forced run's distributions (k, 1 + m, V), row map, next to read
     while True:
         first = cur_len == 1  # the k rows are still copies: step one
+        n = 1 if first else k
         if dists is None:
-            live = None if first else torch.nonzero(run_scores > neg / 2).flatten()  # beams that can still win
-            feed = running[:1 if first else k, cur_len - 1]
+            live = None if first else np.flatnonzero(run_scores > neg / 2)  # beams that can still win
+            feed = running[:n, cur_len - 1]
             ahead = None if first or constraint is None or not forced_runs else \
                 _forced_feed(constraint, running, cur_len, live, max_length - cur_len - 1)
-            if ahead is None:
-                logp = lean.step(state, feed, live)  # (k or 1, V)
-            else:
-                dists, perm, at = lean.step(state, torch.cat([feed[:, None], ahead], 1), live), torch.arange(k), 0
+            if ahead is not None:
+                feed, perm, at = np.concatenate([feed[:, None], ahead], 1), np.arange(k), 0
+            out = lean.step(state, torch.from_numpy(feed), None if live is None else torch.from_numpy(live)).numpy()
+            logp, dists = (out, None) if ahead is None else (None, out)
         if dists is not None:
             logp, at = dists[perm, at], at + 1
         if constraint is not None:
-            prefixes = [tuple(r) for r in running[:1 if first else k, 1:cur_len].tolist()]
-            logp = logp + constraint.allowed_mask(prefixes, logp.shape[1])
+            logp = logp + constraint.allowed_mask([tuple(r) for r in running[:n, 1:cur_len].tolist()],
+                                                  logp.shape[1], as_numpy=True)
         vocab = logp.shape[1]
-        top_scores, top_idx = torch.topk((logp + run_scores[:, None]).reshape(-1), 2 * k)
-        parent, token = top_idx // vocab, top_idx % vocab
-        cand = running[parent].clone()
+        flat = (logp + run_scores[:, None]).reshape(-1)  # step one: (1, V) + (k, 1), as generate's copies
+        top_idx = _best(flat, 2 * k)
+        top_scores, parent, token = flat[top_idx], top_idx // vocab, top_idx % vocab
+        cand = running[parent]
         cand[:, cur_len] = token
         ends = (token == codec.eos_id) | (cur_len + 1 >= max_length)
         # the best k that go on
-        go_on = top_scores + ends.float() * neg
-        keep = torch.topk(go_on, k)[1]
+        go_on = top_scores + ends.astype(np.float32) * neg
+        keep = _best(go_on, k)
         running, run_scores, rows = cand[keep], go_on[keep], parent[keep]
         # the best k finished so far
         just_done = ends & top_k_mask
-        offer = top_scores + (0.0 if improvable else neg) + (~just_done).float() * neg
-        best = torch.topk(torch.cat([fin_scores, offer]), k)[1]
-        finished = torch.cat([finished, cand])[best]
-        fin_scores = torch.cat([fin_scores, offer])[best]
-        fin_flag = torch.cat([fin_flag, just_done])[best]
+        offer = top_scores + (np.float32(0.0) if improvable else neg) + (~just_done).astype(np.float32) * neg
+        pool = np.concatenate([fin_scores, offer])
+        best = _best(pool, k)
+        finished, fin_scores = np.concatenate([finished, cand])[best], pool[best]
+        fin_flag = np.concatenate([fin_flag, just_done])[best]
         if dists is None:
-            state.reorder(rows if not first else torch.zeros_like(rows))
+            state.reorder(torch.from_numpy(rows if not first else np.zeros_like(rows)))
         else:
             perm = perm[rows]
             if at == dists.shape[1]:  # the run is read: its cache rows into the beams' order
-                state.reorder(perm)
+                state.reorder(torch.from_numpy(perm))
                 dists = None
         cur_len += 1
-        worst = torch.where(fin_flag, fin_scores.min(), torch.tensor(neg))
-        improvable = improvable and bool(torch.any(run_scores[0] > worst))
-        if not improvable or bool(torch.all(ends)):
+        worst = np.where(fin_flag, fin_scores.min(), neg)
+        improvable = improvable and bool(np.any(run_scores[0] > worst))
+        if not improvable or bool(np.all(ends)):
             break
     return [(finished[r, 1:].tolist(), float(fin_scores[r])) for r in range(k)]
