@@ -117,7 +117,7 @@ class _Dense:
         if self.emulated is not None:
             y = F.linear(x.float(), *self.emulated)
             return (F.gelu(y) if self.gelu else y).to(x.dtype)
-        y = F.linear(x, self.w, self.b) if self.fp16 is None else torch.ops.quantized.linear_dynamic_fp16(x, self.fp16)
+        y = F.linear(x, self.w, self.b) if self.fp16 is None else torch.ops.quantized.linear_dynamic_fp16.default(x, self.fp16)
         return F.gelu(y) if self.gelu else y
 
 

@@ -69,7 +69,8 @@ class Int8Linear:
         self.gelu = gelu
 
     def __call__(self, x: torch.Tensor) -> torch.Tensor:
-        y = torch.ops.quantized.linear_dynamic(x, self.packed, True)  # reduce_range: 7-bit inputs (AVX2)
+        # the op's one overload, not the packet: the packet checks every argument for fake script objects (~10 µs)
+        y = torch.ops.quantized.linear_dynamic.default(x, self.packed, True)  # reduce_range: 7-bit inputs (AVX2)
         return F.gelu(y) if self.gelu else y
 
 
