@@ -35,6 +35,8 @@ from .calibration import temperature_of, threshold_for_error_rate
 TextLike = Union[str, bytes]
 
 
+_NO_HYPOTHESIS = -1.0e8  # beam scores at or below: an empty slot (the searches start them at -1e9)
+
 class Translator:
     def __init__(self, model, tokenizer, manifest: Manifest, config: TranslatorConfig, name: str):
         self.model, self.tokenizer, self.manifest = model, tokenizer, manifest
@@ -228,12 +230,14 @@ class Translator:
         if len(self._reads) >= 100_000:  # grammar/none decoding: unbounded outputs (cleared between calls)
             self._reads, self._formula_ids = {}, {}
         merged: dict = {}
-        for ids, score in sorted(beams, key=lambda b: -b[1]):
+        ranked = sorted(beams, key=lambda b: -b[1])
+        # slots no hypothesis reached keep the search's -1e9 start score (probability 0): not candidates
+        for ids, score in [b for b in ranked if b[1] > _NO_HYPOTHESIS] or ranked[:1]:
             key, text, f, ltl = self._read(ids)
             if key in merged:  # two token paths to one formula: pool their mass
                 c = merged[key]
-                p = c.probability + math.exp(score)
-                merged[key] = Candidate(c.text, c.ltl, math.log(p), p, c.formula)
+                pooled = max(c.score, score) + math.log1p(math.exp(-abs(c.score - score)))
+                merged[key] = Candidate(c.text, c.ltl, pooled, math.exp(pooled), c.formula)
             else:
                 merged[key] = Candidate(text, ltl, score, math.exp(score), f)
         return sorted(merged.values(), key=lambda c: -c.score)
