@@ -75,15 +75,23 @@ def _inference(search):
 @_inference
 def greedy_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Optional[TokenConstraint],
                 max_new_tokens: int, max_source_tokens: int) -> list[tuple[list[int], float]]:
-    """One command, beam 1: [(token ids up to and including EOS, log-probability)]."""
+    """One command, beam 1: [(token ids up to and including EOS, log-probability)].  Tokens the
+    constraint forces next (see :func:`beam_lean`) are fed in the same decoder call as the chosen one."""
     import torch
 
     ids = tokenizer(text, truncation=True, max_length=max_source_tokens, return_tensors="pt")["input_ids"][0]
     state = lean.start(ids)
     cstate = constraint.start() if constraint is not None else None
     token, out, score = codec.start_id, [], 0.0
-    for _ in range(max_new_tokens):
-        logp = lean.step(state, torch.tensor([token]))[0]
+    while len(out) < max_new_tokens:
+        # room for the run and one chosen token after it
+        run = () if cstate is None else constraint.forced_run(tuple(out))[:max(0, max_new_tokens - len(out) - 1)]
+        dists = lean.step(state, torch.tensor([[token, *run]]))[0]  # (1 + len(run), V)
+        for j, forced in enumerate(run):
+            score += float(dists[j, forced])
+            out.append(forced)
+            cstate = constraint.append(cstate, forced)
+        logp = dists[len(run)]
         if cstate is None:
             token = int(torch.argmax(logp))
         else:

@@ -85,3 +85,20 @@ def test_forced_run_follows_the_trie(random_bert2bert):
             state = constraint.append(state, t)
         assert len(constraint.allowed_next(state)) > 1 or codec.eos_id in constraint.allowed_next(state)
     assert constraint.forced_run((codec.eos_id, codec.eos_id, 99999)) == ()  # left the language: no run
+
+
+def test_greedy_feeds_forced_tokens_with_the_chosen_one(random_bert2bert):
+    from nl2ltl_ros.translation.decoding import generate_beams, greedy_lean
+
+    model, tok, codec, domain = random_bert2bert
+    constraint = make_constraint("trie", domain, "raw", codec)
+    counting = _Counting(LeanBert2Bert(model))
+    tokens = 0
+    for text in COMMANDS:
+        (ids, score), = greedy_lean(counting, tok, codec, text, constraint=constraint, max_new_tokens=20,
+                                    max_source_tokens=32)
+        (want, want_score), = generate_beams(model, tok, codec, [text], constraint=constraint, beam_size=1,
+                                             max_new_tokens=20, max_source_tokens=32)[0]
+        assert ids == want[: len(ids)] and score == pytest.approx(want_score, abs=1e-4)
+        tokens += len(ids)
+    assert counting.calls < tokens  # some calls fed a forced run
