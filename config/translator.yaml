@@ -10,6 +10,7 @@
     domain: drone
     max_command_chars: 2000   # longer commands are answered with status error
     queue_size: 2000          # commands waiting for the model; more are refused with an error
+    max_batch: 16             # commands that queued up are translated together, this many at a time (1 = one by one)
     decoding: trie            # trie | grammar | none
     beam_size: 5
     top_k: 5

@@ -43,10 +43,14 @@ class TranslatorNodeConfig:
         "Longer commands are answered with an error", 1, 1_000_000))
     queue_size: int = field(default=COMMAND_DEPTH, metadata=meta(
         "Commands waiting for the model; beyond it new ones get an error", 1, 100_000))
+    max_batch: int = field(default=16, metadata=meta(
+        "Queued commands translated together in one batch through the model (a burst from many robots: "
+        "the same answers, about twice the commands per second); a lone command is never held back to "
+        "wait for others; 1 = one at a time", 1, 1024))
 
     def __post_init__(self) -> None:
-        if self.max_command_chars < 1 or self.queue_size < 1:
-            raise ValueError("max_command_chars and queue_size must be >= 1")
+        if self.max_command_chars < 1 or self.queue_size < 1 or self.max_batch < 1:
+            raise ValueError("max_command_chars, queue_size and max_batch must be >= 1")
 
 
 def load_translator(node: "TranslatorNode") -> Any:
@@ -121,9 +125,32 @@ class TranslatorNode(QueuedWorkerNode):
         self._publish(m.translation_error_payload(ident, text, reason, self.model_name))
 
     # --- work group -------------------------------------------------------------------------------
+    def batch_limit(self) -> int:
+        return self.settings.max_batch if hasattr(self.translator, "translate_batch") else 1
+
     def work(self, cmd: m.Command) -> None:
         t0 = time.perf_counter()
-        payload = m.translation_payload(cmd.id, cmd.text, self.translator.translate(cmd.text))
+        self._answer(cmd, self.translator.translate(cmd.text), t0)
+
+    def work_many(self, cmds: list) -> None:
+        """Commands that queued up during a translation, in one ``translate_batch`` call: each gets
+        the result of its own text (results come back in order); if the batch call fails, each is
+        translated alone, so one bad command cannot take the others' answers with it."""
+        t0 = time.perf_counter()
+        try:
+            results = self.translator.translate_batch([cmd.text for cmd in cmds])
+            if len(results) != len(cmds):
+                raise RuntimeError(f"{len(results)} results for {len(cmds)} commands")
+        except Exception as e:  # noqa: BLE001 - fall back to one at a time
+            self.log_warning(f"batch of {len(cmds)} failed ({e!r}); translating each alone")
+            super().work_many(cmds)
+            return
+        self.counts["batches"] += 1
+        for cmd, result in zip(cmds, results):
+            self.work_one(cmd, lambda cmd=cmd, result=result: self._answer(cmd, result, t0))
+
+    def _answer(self, cmd: m.Command, result: Any, t0: float) -> None:
+        payload = m.translation_payload(cmd.id, cmd.text, result)
         if not payload["latency_ms"]:
             payload["latency_ms"] = (time.perf_counter() - t0) * 1e3
         if cmd.start is not None:  # carried to the planner, which checks it

@@ -10,7 +10,9 @@ lines) and answered.  A subclass implements:
 * ``on_text(text)`` (io group): parse one String input; raise ``messages.PayloadError``
   for bad input (answered by ``reject``), answer at once, or ``self.enqueue(item)``;
 * ``work(item)`` (work group): the slow part; it answers, and so must
-  ``work_failed(item, exc)`` when ``work`` raises;
+  ``work_failed(item, exc)`` when ``work`` raises; a subclass that can do several
+  items at once sets ``batch_limit()`` and ``work_many(items)`` (a burst is then
+  drained that many at a time; each item must still get its own answer);
 * ``reject(ident, text, reason)``: publish an error answer.
 
 More inputs (e.g. ``odom``): ``self.add_input(msg_type, topic, callback, qos)``
@@ -123,21 +125,42 @@ class QueuedWorkerNode(Node):
         with self._lock:
             return len(self._queue)
 
+    def batch_limit(self) -> int:
+        """Most queued items one ``work_many`` call takes (1: one ``work`` call per item)."""
+        return 1
+
+    def work_many(self, items: list) -> None:
+        """Several queued items at once (a subclass may batch them); by default each alone."""
+        for item in items:
+            self.work_one(item)
+
+    def work_one(self, item: Any, run: Optional[Callable[[], None]] = None) -> None:
+        """``work(item)`` (or ``run()``, which answers ``item``); if it raises, ``work_failed``
+        answers (and if that raises, it is logged)."""
+        try:
+            run() if run is not None else self.work(item)
+        except Exception as e:  # noqa: BLE001 - one bad request must not stop the node
+            self.counts["work_failed"] += 1
+            self.log_error(f"work failed: {e!r}")
+            try:
+                self.work_failed(item, e)
+            except Exception as e2:  # noqa: BLE001
+                self.log_error(f"could not answer a failed request: {e2!r}")
+
     def _drain(self) -> None:
         while True:
             with self._lock:
                 if not self._queue:
                     return
-                item = self._queue.popleft()
+                items = [self._queue.popleft() for _ in range(min(len(self._queue), max(1, self.batch_limit())))]
+            if len(items) == 1:
+                self.work_one(items[0])
+                continue
             try:
-                self.work(item)
-            except Exception as e:  # noqa: BLE001 - one bad request must not stop the node
-                self.counts["work_failed"] += 1
-                self.log_error(f"work failed: {e!r}")
-                try:
-                    self.work_failed(item, e)
-                except Exception as e2:  # noqa: BLE001
-                    self.log_error(f"could not answer a failed request: {e2!r}")
+                self.work_many(items)
+            except Exception as e:  # noqa: BLE001 - work_many answers its items; this is a bug in it
+                self.counts["internal_errors"] += 1
+                self.log_error(f"batch work failed: {e!r}")
 
     # --- output -----------------------------------------------------------------------------------
     def publish(self, pub, msg) -> None:
