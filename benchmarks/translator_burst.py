@@ -90,11 +90,9 @@ def main() -> int:
            f"model {Path(model).name}, translator defaults; medians of {args.rounds} alternating rounds; "
            f"formulas equal between the two settings: {same} / {len(texts)}; load average "
            f"{load0[0]:.1f} → {load1[0]:.1f} (other jobs share the 2 cores)."]
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.with_suffix(".json").write_text(json.dumps(out, indent=1) + "\n")
-    args.out.with_suffix(".md").write_text("\n".join(md) + "\n")
-    print("\n".join(md))
-    return 0
+    from translator_latency import _write  # the same json + md + stdout writer
+
+    return _write(args, out, md)
 
 
 if __name__ == "__main__":
