@@ -1,7 +1,8 @@
 # Cleanup World (MacGlashan et al. 2015; Gopalan et al. 2018; paper §V-B): a
 # robot moves between coloured rooms and pushes a chair.  The dataset does not
 # document its letters; X and Z are "the chair brought to the blue/green room"
-# (read off the data, as the paper did).
+# (read off the data, as the paper did).  An AP's `actions` are the ways of achieving it,
+# including the two-step "get the chair and push it into …" people use for one goal.
 name: cleanup
 description: Cleanup World room navigation and object moving (Gopalan et al. 2018)
 raw_syntax: prefix
@@ -22,11 +23,15 @@ atomic_propositions:
   - {name: blue_room_with_chair, letter: X, phrase: go to the blue room with chair, tags: [chair_goal],
      descriptions: [the blue room with the chair],
      actions: [push the chair into the blue room, bring the chair to the blue room,
-               move the chair into the blue room, take the chair to the blue room]}
+               move the chair into the blue room, take the chair to the blue room,
+               move the chair to the blue room, get the chair and push it into the blue room,
+               grab the chair and bring it to the blue room, find the chair and take it to the blue room]}
   - {name: green_room_with_chair, letter: Z, phrase: go to the green room with chair, tags: [chair_goal],
      descriptions: [the green room with the chair],
      actions: [push the chair into the green room, bring the chair to the green room,
-               move the chair into the green room, take the chair to the green room]}
+               move the chair into the green room, take the chair to the green room,
+               move the chair to the green room, get the chair and push it into the green room,
+               grab the chair and bring it to the green room, find the chair and take it to the green room]}
 # `english:` holds the human back-translation templates, one structure each (the
 # paper's ten annotations: one per structure plus the AP descriptions above);
 # slots are documented in nl2ltl_ros/synthesis/realise.py.

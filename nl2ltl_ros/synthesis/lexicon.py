@@ -82,6 +82,9 @@ ENCLOSED_NOUNS = frozenset({"room", "area", "space", "zone", "office", "kitchen"
 
 #: closings of a command that ends at a goal ("go to a , then b and stop"); no logic in them
 ENDINGS = ("and stop", "and stop there", "and wait there")
+#: ... and after a goal that is a room of a partition (rules paraphraser): stopping once in it
+ENDINGS_INSIDE = ("and stop after entering", "and stop once inside", "and stop after you enter it",
+                  "and stop as soon as you are in it", "and stop once you are inside")
 #: frames whose commands end at a goal, where an ending may follow
 ENDS_AT_GOAL = frozenset({"visit", "sequence", "chain", "visit_within", "visit_while_not",
                           "visit_avoid_always", "either_then"})
@@ -136,7 +139,10 @@ IRREGULAR_GERUNDS = {"put": "putting", "get": "getting", "set": "setting", "run"
 
 
 def gerund(verb_phrase: str) -> str:
-    """The -ing form of a verb phrase's first word (``bring the chair`` → ``bringing the chair``)."""
+    """The -ing form of a verb phrase's first word (``bring the chair`` → ``bringing the chair``),
+    and of the verb after each " and " (``get the chair and push it`` → ``getting … and pushing it``)."""
+    if " and " in verb_phrase:
+        return " and ".join(gerund(part) for part in verb_phrase.split(" and "))
     first, _, rest = verb_phrase.partition(" ")
     if first in IRREGULAR_GERUNDS:
         ing = IRREGULAR_GERUNDS[first]

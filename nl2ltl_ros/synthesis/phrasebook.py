@@ -152,6 +152,19 @@ PHRASEBOOK: dict[str, tuple[str, ...]] = {
         "{go:b} but only if you {through:a} first",
         "{go:b} but only if it takes you through {a}",
         "only {go:b} by first {going:a}",
+        "{go:b} and make sure to go through {a}",
+        "{go:b} , making sure to pass through {a}",
+        "{go:b} and make sure you pass through {a} on the way",
+    ),
+    # F(a & F b) there too: two imperatives side by side, no connective, in the order they happen
+    "sequence_side_by_side": ("{go:a} , {go:b}", "{go:a} {go:b}", "{go:a} and {go:b}"),
+    # F a with the room the robot starts in named ({start}, another room of the partition): where
+    # it starts is not a goal, "leave the red room and go to a" (rules paraphraser, there only).
+    # Not for sequences: "go from x to a , then to b" taught the model to drop the first of two
+    # rooms said side by side ("go to the red room go to the yellow room" → F yellow; round 19)
+    "visit_from": (
+        "leave {start:a} and {go:a}", "exit {start:a} and {go:a}", "get out of {start:a} and {go:a}",
+        "from where you are , {go:a}", "{go:a} from where you are now", "leave the room you are in and {go:a}",
     ),
     # F((a | b) & F c) there: "only through a or b"
     "either_then_rooms": (

@@ -23,6 +23,8 @@ frame roles it applies to::
     {not:b}        a room of the partition other than b ("the room that is not green"), and
     {rest:a,b}     the partition's rooms other than a and b ("the yellow or red room"): only in a
                    domain whose places are all rooms (complements.room_partition)
+    {start:a,b}    one room of the partition other than a and b, the room the robot starts in
+                   ("leave the red room and go to a"): the formula says nothing of it (partition only)
     {then}         sequencing connective           ("and then")
     {np_or:a,b} {go_or:a,b} {going_or:a,b}   disjunction, "the blue or red room"
     {chain}        a sequence of any length over roles a0, a1, …
@@ -202,6 +204,8 @@ class Realiser:
             return cx.say_not_room(np, cx.room_adjective(self.domain, names[0]), self.choose)
         if kind == "rest":
             return self._rest(names)
+        if kind == "start":
+            return self.np(self.choose.pick([r for r in self.rooms if r not in names]))
         if kind == "then":
             return self.choose.pick(lx.THEN)
         if kind in ("np_or", "go_or", "going_or"):
@@ -259,6 +263,9 @@ class Realiser:
             if m.group(1) in ("not", "rest") and not all(
                     r in roles and roles[r] in self.rooms for r in (m.group(2) or "").split(",")):
                 return False
+            if m.group(1) == "start" and not [
+                    r for r in self.rooms if r not in {roles.get(x) for x in (m.group(2) or "").split(",")}]:
+                return False  # no partition, or no room left to start in
         return True
 
     # --- templates ----------------------------------------------------------

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 from ...domain import Domain
 from ...ltl import parse_infix
-from ...ltl.ast import Formula, rename_atoms
+from ...ltl.ast import Formula, atoms, rename_atoms
 from .. import complements as cx
 from .. import lexicon as lx
 from .. import names as nm
@@ -52,12 +52,15 @@ class RulesConfig:
     ending: float = 0.04        # "… and stop" after a command that ends at a goal
     exception: float = 0.3      # "all the cubes , but leave the red ones" for "any non red cubes"
     value_name: float = nm.RATE  # a value's other name said for it (domain value_names, names.py)
+    #: in a room partition, a visit said with the room it starts in ("leave the red room and go
+    #: to a", phrasebook visit_from); no draw in other domains
+    start_room: float = 0.15
     #: attempts per requested paraphrase before giving up on distinct ones
     attempts_per_output: int = 12
 
     def __post_init__(self) -> None:
         for name in ("noise", "synonym_rate", "polite", "narrative", "terse", "contraction", "ending", "exception",
-                     "value_name"):
+                     "value_name", "start_room"):
             v = getattr(self, name)
             if not 0.0 <= v <= 1.0:
                 raise ValueError(f"RulesConfig.{name} must be in [0, 1], got {v}")
@@ -97,7 +100,10 @@ class RulesParaphraser:
                     if swapped in self.domain.formula_set or f not in self.domain.formula_set:
                         roles[x], roles[y], label = roles[y], roles[x], swapped
             realiser = Realiser(self.domain, choose)
-            templates = [t for t in self.templates(frame.kind, roles) if realiser.fillable(t, roles)]
+            pool = self.templates(frame.kind, roles)
+            if self.starts(frame.kind, roles) and rng.random() < self.config.start_room:  # drone: no draw
+                pool = PHRASEBOOK[f"{frame.kind}_from"]
+            templates = [t for t in pool if realiser.fillable(t, roles)]
             return realiser.fill(rng.choice(templates), roles), label
         if kind == "template":
             text = self.excepting(f, choose) or template_sentence(self.domain, f, choose) or source
@@ -125,6 +131,11 @@ class RulesParaphraser:
         keep = assignment if realiser.listed else {**assignment, roles[0]: c.universe}
         return cx.say_exception(c, realiser.fill(choose.pick(structure.english), keep), choose)
 
+    def starts(self, kind: str, roles: dict[str, str]) -> bool:
+        """May this frame be said with the room the robot starts in (a room partition's visit of
+        a room; then with probability ``start_room``)?"""
+        return bool(self.rooms) and kind == "visit" and roles.get("a") in self.rooms
+
     def templates(self, kind: str, roles: dict[str, str]) -> tuple[str, ...]:
         """The frame's phrasings; F(a & !b) also takes "always avoid b" / "never b" wordings
         where the domain cannot say F a & G !b (people use them for the formula it has)."""
@@ -135,8 +146,8 @@ class RulesParaphraser:
         in_rooms = bool(self.rooms) and all(r in self.rooms for r in roles.values())
         if kind == "visit_avoid_always" and in_rooms:
             return PHRASEBOOK[kind] + PHRASEBOOK["visit_avoid_rooms"]
-        if kind in ("sequence", "either_then") and in_rooms:  # "… but only through a"
-            return PHRASEBOOK[kind] + PHRASEBOOK[f"{kind}_rooms"]
+        if kind in ("sequence", "either_then") and in_rooms:  # "… but only through a"; "go to a , go to b"
+            return PHRASEBOOK[kind] + PHRASEBOOK[f"{kind}_rooms"] + PHRASEBOOK.get(f"{kind}_side_by_side", ())
         return PHRASEBOOK[kind]
 
     def register(self, text: str, rng: random.Random) -> str:
@@ -149,6 +160,12 @@ class RulesParaphraser:
             return nz.terse(text, rng)
         return text
 
+    def endings(self, label: Formula) -> tuple[str, ...]:
+        """Closings after a command that ends at a goal; "and stop once inside" where every place
+        it names is a room of a partition (a domain of mixed places keeps the plain ones)."""
+        rooms = self.rooms and all(a in self.rooms for a in atoms(label))
+        return lx.ENDINGS + (lx.ENDINGS_INSIDE if rooms else ())
+
     def one(self, source: str, f: Formula, rng: random.Random) -> Paraphrase:
         text, label = self.content(source, f, rng)
         if self.domain.value_names:  # "every cube that is not orange" (no draws elsewhere)
@@ -157,7 +174,7 @@ class RulesParaphraser:
         if rng.random() < self.config.contraction:
             text = nz.contract(text, rng)
         if rng.random() < self.config.ending and (frame := match_frame(label)) and frame.kind in lx.ENDS_AT_GOAL:
-            text = f"{text.rstrip(' .?')} {rng.choice(lx.ENDINGS)}"
+            text = f"{text.rstrip(' .?')} {rng.choice(self.endings(label))}"
         if rng.random() < self.config.noise:
             text = nz.add_noise(text, rng, self.protected)
         if rng.random() < 0.3:
