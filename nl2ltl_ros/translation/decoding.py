@@ -113,7 +113,7 @@ def _forced_feed(constraint: TokenConstraint, running, cur_len: int, live, limit
 
     rows = range(running.shape[0]) if live is None else live.tolist()
     runs = {r: constraint.forced_run(tuple(running[r, 1:cur_len].tolist())) for r in rows}
-    m = min(min(len(run) for run in runs.values()), limit)
+    m = min(min((len(run) for run in runs.values()), default=0), limit)  # no live row: nothing to feed ahead
     if m <= 0:
         return None
     some = next(iter(runs.values()))[:m]
