@@ -41,8 +41,10 @@ from typing import Optional
 import torch
 import torch.nn.functional as F
 
-from .lean_int8 import fbgemm_int8, to_int8
+from .lean_int8 import direct_op, fbgemm_int8, to_int8
 from .lean_state import LeanDecodingState
+
+_LINEAR_FP16 = direct_op("linear_dynamic_fp16")  # see lean_int8.direct_op
 
 PRECISIONS = ("auto", "float32", "bfloat16", "float16", "int8")
 
@@ -117,7 +119,7 @@ class _Dense:
         if self.emulated is not None:
             y = F.linear(x.float(), *self.emulated)
             return (F.gelu(y) if self.gelu else y).to(x.dtype)
-        y = F.linear(x, self.w, self.b) if self.fp16 is None else torch.ops.quantized.linear_dynamic_fp16.default(x, self.fp16)
+        y = F.linear(x, self.w, self.b) if self.fp16 is None else _LINEAR_FP16(x, self.fp16)
         return F.gelu(y) if self.gelu else y
 
 

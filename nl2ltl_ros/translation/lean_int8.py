@@ -36,6 +36,21 @@ import torch
 import torch.nn.functional as F
 
 
+def direct_op(name: str):
+    """``torch.ops.quantized.<name>``'s C++ entry.  The op takes packed weights (a torchbind object),
+    so its Python ``__call__`` (packet and overload alike) first checks every argument for fake script
+    objects, for tracing: ~10 µs a call, about 1 ms of a command's 25 here.  Eager calls with real
+    packed weights skip that; where torch has no such attribute (or no such op), the overload or None."""
+    try:
+        overload = getattr(torch.ops.quantized, name).default
+    except (AttributeError, RuntimeError):
+        return None
+    return getattr(overload, "_op", overload)
+
+
+_LINEAR_INT8 = direct_op("linear_dynamic")
+
+
 @functools.lru_cache(maxsize=1)
 def fbgemm_int8() -> bool:
     """True when fbgemm's dynamic int8 linear works here (x86 torch builds; not measured elsewhere)."""
@@ -45,7 +60,7 @@ def fbgemm_int8() -> bool:
         w = torch.tensor([[1.0, -1.0], [0.5, 0.25]])
         y = Int8Linear(w, torch.zeros(2))(torch.tensor([[2.0, 1.0]]))
         return abs(float(y[0, 0]) - 1.0) < 0.05 and abs(float(y[0, 1]) - 1.25) < 0.05
-    except (AttributeError, RuntimeError, NotImplementedError):
+    except (AttributeError, RuntimeError, NotImplementedError, TypeError):  # TypeError: no such op here
         return False
 
 
@@ -69,8 +84,7 @@ class Int8Linear:
         self.gelu = gelu
 
     def __call__(self, x: torch.Tensor) -> torch.Tensor:
-        # the op's one overload, not the packet: the packet checks every argument for fake script objects (~10 µs)
-        y = torch.ops.quantized.linear_dynamic.default(x, self.packed, True)  # reduce_range: 7-bit inputs (AVX2)
+        y = _LINEAR_INT8(x, self.packed, True)  # reduce_range: 7-bit inputs (AVX2)
         return F.gelu(y) if self.gelu else y
 
 
