@@ -45,7 +45,7 @@ class TranslatorNodeConfig:
         "Commands waiting for the model; beyond it new ones get an error", 1, 100_000))
     max_batch: int = field(default=16, metadata=meta(
         "Queued commands translated together in one batch through the model (a burst from many robots: "
-        "the same answers, about twice the commands per second); a lone command is never held back to "
+        "the same answers, 1.4x the commands per second measured on 2 cores); a lone command is never held back to "
         "wait for others; 1 = one at a time", 1, 1024))
 
     def __post_init__(self) -> None:

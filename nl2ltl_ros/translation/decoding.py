@@ -106,18 +106,19 @@ def greedy_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Op
     return [(out, score)]
 
 
-def _forced_feed(constraint: TokenConstraint, running, cur_len: int, live, limit: int):
-    """(k, m) tokens the constraint forces next on every live row (the first ``m`` of each row's forced
-    run, ``m`` the shortest among them and at most ``limit``; rows that cannot win get copies), or None."""
+def _forced_feed(constraint: TokenConstraint, prefixes: list, live, limit: int):
+    """(k, m) tokens the constraint forces next on every live row, given each row's generated
+    ``prefixes`` (the first ``m`` of each row's forced run, ``m`` the shortest among them and at most
+    ``limit``; rows that cannot win get copies), or None."""
     import numpy as np
 
-    rows = range(running.shape[0]) if live is None else live.tolist()
-    runs = {r: constraint.forced_run(tuple(running[r, 1:cur_len].tolist())) for r in rows}
+    rows = range(len(prefixes)) if live is None else live.tolist()
+    runs = {r: constraint.forced_run(prefixes[r]) for r in rows}
     m = min(min((len(run) for run in runs.values()), default=0), limit)  # no live row: nothing to feed ahead
     if m <= 0:
         return None
     some = next(iter(runs.values()))[:m]
-    return np.array([runs.get(r, some)[:m] for r in range(running.shape[0])], dtype=np.int64)
+    return np.array([runs.get(r, some)[:m] for r in range(len(prefixes))], dtype=np.int64)
 
 
 def _best(scores, n: int):
@@ -168,11 +169,12 @@ def beam_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Opti
     while True:
         first = cur_len == 1  # the k rows are still copies: step one
         n = 1 if first else k
+        prefixes = None if constraint is None else [tuple(r) for r in running[:n, 1:cur_len].tolist()]
         if dists is None:
             live = None if first else np.flatnonzero(run_scores > neg / 2)  # beams that can still win
             feed = running[:n, cur_len - 1]
             ahead = None if first or constraint is None or not forced_runs else \
-                _forced_feed(constraint, running, cur_len, live, max_length - cur_len - 1)
+                _forced_feed(constraint, prefixes, live, max_length - cur_len - 1)
             if ahead is not None:
                 feed, perm, at = np.concatenate([feed[:, None], ahead], 1), np.arange(k), 0
             out = lean.step(state, torch.from_numpy(feed), None if live is None else torch.from_numpy(live)).numpy()
@@ -180,8 +182,7 @@ def beam_lean(lean, tokenizer, codec: LabelCodec, text: str, *, constraint: Opti
         if dists is not None:
             logp, at = dists[perm, at], at + 1
         if constraint is not None:
-            logp = logp + constraint.allowed_mask([tuple(r) for r in running[:n, 1:cur_len].tolist()],
-                                                  logp.shape[1], as_numpy=True)
+            logp = logp + constraint.allowed_mask(prefixes, logp.shape[1], as_numpy=True)
         vocab = logp.shape[1]
         flat = (logp + run_scores[:, None]).reshape(-1)  # step one: (1, V) + (k, 1), as generate's copies
         top_idx = _best(flat, 2 * k)

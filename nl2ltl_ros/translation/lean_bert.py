@@ -22,7 +22,8 @@ with ``x`` of shape (B, n, H), the encoder states ``h`` of shape (N, S, H), and 
 the scaled dot-product over ``heads`` heads.  Keys and values are kept split by
 head, (B, heads, t, d), so a step does not re-split them.  The decoder's
 self-attention keys/values grow by one row per fed token (causality comes free for one token:
-only the past is cached; a step that feeds ``n`` tokens at once masks each from the ones after it).  ``test_lean_bert`` checks tokens and scores against ``generate``.
+only the past is cached; a step that feeds ``n`` tokens at once masks each from the ones after
+it).  ``test_lean_bert`` checks tokens and scores against ``generate``.
 
 Precision (:func:`resolve_dtype`): float32; bfloat16, every Linear a oneDNN matmul on weights packed
 once at load (``_reorder_linear_weight``) with the GELU fused in, 2-5x faster than float32 with AMX

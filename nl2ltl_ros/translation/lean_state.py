@@ -20,7 +20,7 @@ class LeanDecodingState:
         self.length = 0
 
     def append(self, i: int, k: torch.Tensor, v: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """Layer ``i``'s cache grown by this step's keys/values (B, heads, 1, d) → (B, heads, t, d)."""
+        """Layer ``i``'s cache grown by this step's keys/values (B, heads, n, d) → (B, heads, t, d)."""
         if self.keys[i] is not None:
             k, v = torch.cat([self.keys[i], k], dim=2), torch.cat([self.values[i], v], dim=2)
         self.keys[i], self.values[i] = k, v

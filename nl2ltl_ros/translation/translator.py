@@ -37,6 +37,7 @@ TextLike = Union[str, bytes]
 
 _NO_HYPOTHESIS = -1.0e8  # beam scores at or below: an empty slot (the searches start them at -1e9)
 
+
 class Translator:
     def __init__(self, model, tokenizer, manifest: Manifest, config: TranslatorConfig, name: str):
         self.model, self.tokenizer, self.manifest = model, tokenizer, manifest
