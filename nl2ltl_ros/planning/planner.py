@@ -5,7 +5,8 @@ Stages, each a method and each timed in :class:`~.results.Timing`:
 1. ``_parse``: text → formula, atoms checked against the world (ERROR, no model built);
 2. ``_start_state``: the start checked (ERROR);
 3. geometric pre-checks (:mod:`.precheck`): INFEASIBLE with a proof;
-4. ``_search``: the coarse-to-fine shortcut (:mod:`.refine`: a coarse plan, resampled to
+4. ``_search``: in obstacle worlds first the fine MILP near a schedule found by a graph search over
+   the free cells (:mod:`.schedule`); then the coarse-to-fine shortcut (:mod:`.refine`: a coarse plan, resampled to
    the fine steps, then snapped and improved by local search with fine MILPs near its
    schedule; with obstacles a second, finer coarse plan when the first fails), else the full lasso MILP
    (:mod:`.encoding`) for each allowed loop kind, within what is left of ``time_limit``;
@@ -34,6 +35,7 @@ from .dynamics import DOUBLE_INTEGRATOR, POS, VEL, start_state
 from .precheck import unsatisfiable_reason
 from .refine import as_plan, coarse_configs, hold_schedule, resample, restrict_to_schedule
 from .results import ErrorKind, PlanResult, PlanStatus, Timing
+from .schedule import scheduled
 from .verify import verify_plan
 from .world import World, load_world
 
@@ -147,6 +149,11 @@ class Planner:
         note = ""
         shortcut_end = time.perf_counter() + (cfg.coarse_time_share + cfg.refine_time_share) * cfg.time_limit
         t_stage = time.perf_counter()
+        if cfg.schedule_window > 0 and coarse_configs(cfg, formula, self.world):  # X-free, shortcut on
+            found = scheduled(self, formula, cfg, x0, (t_stage, shortcut_end, deadline), timing)
+            if isinstance(found, Attempt):
+                return found
+            note = found
         for ccfg, retry in coarse_configs(cfg, formula, self.world):
             if deadline - time.perf_counter() < MIN_PASS:
                 break
