@@ -37,13 +37,15 @@ MILP and the verifier decide; no schedule (None) or no restricted plan falls thr
 from __future__ import annotations
 
 import heapq
+from itertools import product
 import math
 import time
 from typing import Optional
 
 import numpy as np
 
-from ..ltl.ast import Formula, atoms
+from ..ltl.ast import Atom, Binary, Formula, Unary, atoms
+from ..ltl.grammar import Op
 from .automaton import buchi
 from .cells import cells_holding, free_cells
 from .config import PlannerConfig
@@ -54,6 +56,27 @@ from .world import BOUNDARY_TOL, World
 LASSO_CANDIDATES = 12  # accepting product edges tried as the closing edge of a cycle
 MAX_STRETCH = 1.5  # a path estimated longer than this many horizons is given up
 MIN_SIDE = 0.05  # m; a region ∩ cell thinner than this gives no waypoint
+AVOID_GAP = 0.05  # m; waypoints beside an avoided region keep this far from it (more than the margin)
+
+
+def _beside(region: tuple, blo: np.ndarray, bhi: np.ndarray) -> np.ndarray:
+    """Centres of the parts of each box that meets ``region`` (a box) cut at the region's faces
+    (``AVOID_GAP`` away), except the part inside it: points to pass the region by."""
+    rlo, rhi = region
+    out = []
+    for bl, bh in zip(blo, bhi):
+        if np.any(rhi <= bl) or np.any(rlo >= bh):
+            continue
+        pieces = []
+        for i in range(3):
+            ax = [((max(bl[i], rlo[i]), min(bh[i], rhi[i])), True)]
+            if rlo[i] - AVOID_GAP - bl[i] >= MIN_SIDE:
+                ax.append(((bl[i], rlo[i] - AVOID_GAP), False))
+            if bh[i] - rhi[i] - AVOID_GAP >= MIN_SIDE:
+                ax.append(((rhi[i] + AVOID_GAP, bh[i]), False))
+            pieces.append(ax)
+        out += [[0.5 * sum(c[0]) for c in combo] for combo in product(*pieces) if not all(c[1] for c in combo)]
+    return np.array(out).reshape(-1, 3)
 
 
 def travel_time(d: np.ndarray, v: float, a: float) -> np.ndarray:
@@ -66,21 +89,26 @@ def travel_time(d: np.ndarray, v: float, a: float) -> np.ndarray:
 class ScheduleGraph:
     """Waypoints, their cells and letters, and segment words for one formula and world."""
 
-    def __init__(self, world: World, names, lo: np.ndarray, hi: np.ndarray, start: np.ndarray):
+    def __init__(self, world: World, names, lo: np.ndarray, hi: np.ndarray, start: np.ndarray, avoid=()):
         self.names = sorted(names)
         self.regions = [world.regions[n] for n in self.names]
-        pts = [np.asarray(start, float)] + [0.5 * (lo + hi)]
+        blo, bhi = [lo], [hi]  # the cells and their overlaps
         for i in range(len(lo)):
             olo, ohi = np.maximum(lo[i], lo[i + 1:]), np.minimum(hi[i], hi[i + 1:])
             ok = np.all(olo <= ohi + 1e-9, axis=1)
-            pts.append(0.5 * (olo[ok] + ohi[ok]))
+            blo.append(olo[ok])
+            bhi.append(ohi[ok])
+        blo, bhi = np.vstack(blo), np.vstack(bhi)
+        pts = [np.asarray(start, float)[None], 0.5 * (blo + bhi)]
         for r in self.regions:
             rlo, rhi = r.box
             olo, ohi = np.maximum(rlo, lo), np.minimum(rhi, hi)
             c = 0.5 * (olo + ohi)
             ok = np.all(ohi - olo >= MIN_SIDE, axis=1) & r.contains(c, BOUNDARY_TOL)
             pts.append(c[ok])
-        visits = {tuple(x) for x in np.round(np.vstack([np.atleast_2d(pts[0])] + pts[2 + len(lo):]), 6)}
+        visits = {tuple(x) for x in np.round(np.vstack([pts[0]] + pts[2:]), 6)}
+        for n in avoid:  # beside each avoided region: the boxes cut at its faces, less the region
+            pts.append(_beside(world.regions[n].box, blo, bhi))
         P = np.vstack([np.atleast_2d(p) for p in pts])
         _, first = np.unique(np.round(P, 6), axis=0, return_index=True)
         keep = np.sort(first)
@@ -167,6 +195,17 @@ def _path(parent: dict, node) -> list:
     return out[::-1]
 
 
+def negated_atoms(f: Formula, negative: bool = False) -> set:
+    """Atoms that occur under an odd number of negations (``→``'s left side counts as one)."""
+    if isinstance(f, Atom):
+        return {f.name} if negative else set()
+    if isinstance(f, Unary):
+        return negated_atoms(f.operand, negative ^ (f.op is Op.NOT))
+    if isinstance(f, Binary):
+        return negated_atoms(f.left, negative ^ (f.op is Op.IMPLIES)) | negated_atoms(f.right, negative)
+    return set()
+
+
 def search(formula: Formula, world: World, cfg: PlannerConfig, start: np.ndarray, loop: str = "auto"):
     """``(waypoints (m, 3), loop point index or None, visit flags (m,))`` of the fastest schedule
     found, or None (visits: the start and the region points, which the path must not cut).
@@ -175,7 +214,7 @@ def search(formula: Formula, world: World, cfg: PlannerConfig, start: np.ndarray
     cells = free_cells(world, cfg.margin)
     if cells is None:
         return None
-    g = ScheduleGraph(world, atoms(formula), *cells, start)
+    g = ScheduleGraph(world, atoms(formula), *cells, start, avoid=negated_atoms(formula))
     aut = buchi(formula)
     v, a = float(cfg.max_velocity), float(cfg.max_acceleration)
     cost = travel_time(g.P[None, :, :] - g.P[:, None, :], v, a)
