@@ -3,7 +3,7 @@ syntax, Spot bridge and an independent trace evaluator.  Pure Python (+ Spot).""
 
 from .ast import (
     FALSE, TRUE, Atom, Binary, Constant, F, Formula, G, Implies, Not, Or, And, Unary, Until, X,
-    atoms, children, depth, rename_atoms, size, subformulas, substitute,
+    ac_key, atoms, children, depth, rename_atoms, size, subformulas, substitute,
 )
 from .canonical import CanonicalStyle, normalize, parse_canonical, print_canonical
 from .errors import LTLSyntaxError
@@ -19,7 +19,7 @@ __all__ = [
     "MAX_DEPTH", "MAX_NODES", "FormulaTooLargeError", "parse_spot",
     "And", "Atom", "Binary", "CanonicalStyle", "Constant", "END", "F", "FALSE", "Formula", "G",
     "Implies", "InfixStyle", "LTLSyntaxError", "Not", "OP_SPECS", "Op", "Or", "SPOT_STYLE", "TRUE",
-    "Unary", "Until", "X", "atoms", "children", "depth", "equivalent", "evaluate",
+    "Unary", "Until", "X", "ac_key", "atoms", "children", "depth", "equivalent", "evaluate",
     "evaluate_positions", "from_spot", "normalize", "parse_canonical", "parse_infix",
     "parse_prefix", "print_canonical", "print_infix", "print_prefix", "rename_atoms", "size",
     "subformulas", "substitute", "to_spot", "to_spot_string",

@@ -163,3 +163,28 @@ def substitute(f: Formula, mapping: Mapping[str, Formula]) -> Formula:
 def rename_atoms(f: Formula, mapping: Mapping[str, str]) -> Formula:
     """Rename atoms; names missing from ``mapping`` are kept."""
     return transform(f, lambda g: Atom(mapping.get(g.name, g.name)) if isinstance(g, Atom) else g)
+
+
+def ac_key(f: Formula) -> tuple:
+    """A hashable key equal for formulas that differ only by the order, grouping or repetition of
+    the operands of ``∧`` and ``∨`` (``a | b`` and ``b | a``; ``(a & b) & c`` and ``c & (b & a)``).
+
+    Why: such formulas mean the same, and a translator whose beams split their mass between two
+    operand orders is sure of the meaning, not unsure of it.  Only these laws (commutativity,
+    associativity, idempotence), so the key is cheap and never joins two different meanings;
+    other equivalences are Spot's job (:func:`.spot_bridge.equivalent`)."""
+    if isinstance(f, Binary) and f.op in (Op.AND, Op.OR):
+        operands: list = []
+        stack = [f]
+        while stack:  # flatten the chain of this operator, left to right
+            g = stack.pop()
+            if isinstance(g, Binary) and g.op is f.op:
+                stack += [g.right, g.left]
+            else:
+                operands.append(ac_key(g))
+        return (f.op.value, tuple(sorted(set(operands), key=repr)))
+    if isinstance(f, Binary):
+        return (f.op.value, ac_key(f.left), ac_key(f.right))
+    if isinstance(f, Unary):
+        return (f.op.value, ac_key(f.operand))
+    return (repr(f),)

@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Optional, Sequence, Union
 
 from ..domain import load_domain
+from ..ltl.ast import ac_key
 from ..ltl.errors import LTLSyntaxError
 from ..ltl.spot_bridge import to_spot_string
 from .base_models import check_model_dir, quiet_transformers
@@ -209,7 +210,9 @@ class Translator:
 
     def _read(self, ids) -> tuple:
         """(key, text, formula or None, Spot string or None) of a beam's tokens; beams with equal
-        keys are one formula (an int per formula, hashed once; the text for non-formulas).  Cached:
+        keys are one formula up to the order of ``&`` / ``|`` operands (:func:`~..ltl.ast.ac_key`: an
+        int per such class, hashed once; the text for non-formulas), so ``| R Y`` and ``| Y R`` pool
+        their mass into one meaning's confidence.  Cached:
         the beams of a trie-constrained model are a few hundred formulas, and parsing, printing and
         hashing them cost more than the batched search itself."""
         seq = tuple(ids)
@@ -218,9 +221,10 @@ class Translator:
             text = self.codec.decode(ids)
             try:
                 f = self.domain.parse(text, self.syntax)
-                key = self._formula_ids.get(f)
-                if key is None:  # numbered on, never reused: a key cannot name two formulas
-                    key = self._formula_ids[f] = next(self._keys)
+                meaning = ac_key(f)
+                key = self._formula_ids.get(meaning)
+                if key is None:  # numbered on, never reused: a key cannot name two meanings
+                    key = self._formula_ids[meaning] = next(self._keys)
                 hit = (key, text, f, to_spot_string(f))
             except (LTLSyntaxError, KeyError, ValueError):
                 hit = (text, text, None, None)

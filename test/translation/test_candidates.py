@@ -23,3 +23,18 @@ def test_empty_slots_are_dropped_and_paths_to_one_formula_pool(tiny_embedded):
     assert cands[0].probability == pytest.approx(math.exp(-0.5) + math.exp(-1.5))
     # only empty slots: the best is kept, so a result can still say what went wrong
     assert len(tr._candidates([(empty, -1.0e9), (empty, -1.0e9)])) == 1
+
+
+def test_operand_orders_of_and_or_pool_into_one_meaning(tiny_embedded):
+    """`a & b` and `b & a` are one meaning: their mass is the winner's, shown in the better order;
+    a different meaning (another until order) stays its own candidate."""
+    out, _ = tiny_embedded
+    tr = Translator.load(out, TranslatorConfig(precision="float32", decoding="grammar"))
+    one, swapped = "F ( blue_room ) & G ( second_floor )", "G ( second_floor ) & F ( blue_room )"
+    until, until_swapped = "~ ( red_room ) U ( green_room )", "~ ( green_room ) U ( red_room )"
+    beams = [(tr.codec.encode(t), s) for t, s in ((until, -0.9), (swapped, -1.0), (one, -1.2), (until_swapped, -2.5))]
+    cands = tr._candidates(beams)
+    assert [c.text for c in cands] == [swapped, until, until_swapped]
+    assert cands[0].probability == pytest.approx(math.exp(-1.0) + math.exp(-1.2))
+    result = tr._result("go to blue and stay on the second floor", cands, 1.0)
+    assert result.raw == swapped  # pooled, the meaning outweighs the until it trailed beam by beam
