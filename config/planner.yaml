@@ -33,4 +33,4 @@
     pass_max_nodes: 1         # effort of each fine pass: the root node and its heuristics
     refine_passes: 2          # local search: at most this many windowed passes after the snap
     snap_hold: 4              # snap: memberships held this many steps on either side stay fixed (only switch times move; 0: off)
-    schedule_window: 3        # obstacle worlds: first a schedule from a search over the free cells and the automaton; MILP binaries within this many steps of it (0: off)
+    schedule_window: 2        # obstacle worlds: first a schedule from a search over the free cells and the automaton; MILP binaries within this many steps of it (0: off)

@@ -28,16 +28,23 @@ class Buchi:
     """``Buchi(formula)``: the automaton, its transitions per letter cached."""
 
     def __init__(self, formula: Formula):
-        from spot import buddy
         import spot  # deferred, as in :mod:`..ltl.spot_bridge`
+        from spot import buddy
 
         aut = spot.translate(to_spot(formula), "Buchi", "state-based", "small")
         self.init = int(aut.get_init_state_number())
         self.n = int(aut.num_states())
         d = aut.get_dict()
-        self._vars = [(ap.ap_name(), d.varnum(ap)) for ap in aut.ap()]
-        self._edges = [[(int(e.dst), e.cond, bool(e.acc)) for e in aut.out(s)] for s in range(self.n)]
-        self._buddy = buddy
+        # each edge's condition as cubes (positive, negative atoms), decoded while the automaton is
+        # alive: no BDD is kept (BDDs outliving their automaton crashed BuDDy in a long run)
+        self._edges = [[] for _ in range(self.n)]
+        for e in aut.edges():
+            isop, cubes = spot.minato_isop(e.cond), []
+            c = isop.next()
+            while c != buddy.bddfalse:
+                cubes.append(_cube(spot.bdd_to_formula(c, d), spot))
+                c = isop.next()
+            self._edges[int(e.src)].append((int(e.dst), tuple(cubes), bool(e.acc)))
         self._step: dict = {}
         self._read: dict = {}
         self._hover: dict = {}
@@ -46,11 +53,8 @@ class Buchi:
         """``((q', acc), …)``: the transitions from ``q`` that ``letter`` enables."""
         key = (q, letter)
         if key not in self._step:
-            b = self._buddy
-            cube = b.bddtrue
-            for name, v in self._vars:
-                cube = cube & (b.bdd_ithvar(v) if name in letter else b.bdd_nithvar(v))
-            self._step[key] = tuple((dst, acc) for dst, cond, acc in self._edges[q] if (cond & cube) != b.bddfalse)
+            self._step[key] = tuple((dst, acc) for dst, cubes, acc in self._edges[q]
+                                    if any(pos <= letter and not neg & letter for pos, neg in cubes))
         return self._step[key]
 
     def start(self, letter: Letter) -> frozenset:
@@ -89,6 +93,14 @@ class Buchi:
             self._hover[key] = any(a and s in _closure(self, {t}, letter)
                                    for s in reach for t, a in self.step(s, letter))
         return self._hover[key]
+
+
+def _cube(f, spot) -> tuple:
+    """A conjunction of literals (Spot formula) → ``(positive atoms, negative atoms)``."""
+    lits = [f] if f.kind() != spot.op_And else list(f)
+    pos = frozenset(g.ap_name() for g in lits if g.kind() == spot.op_ap)
+    neg = frozenset(g[0].ap_name() for g in lits if g.kind() == spot.op_Not)
+    return pos, neg
 
 
 def _closure(aut: Buchi, states: set, letter: Letter) -> set:

@@ -95,7 +95,7 @@ class PlannerConfig:
     coarse_max_nodes: int = field(default=50, metadata=meta("Branch-and-bound nodes of the coarse MILP: its effort, the same on any CPU (0: only coarse_time_share)", 0, 10_000_000))
     pass_max_nodes: int = field(default=1, metadata=meta("Branch-and-bound nodes of each fine pass near the schedule (1: the root, with its heuristics; 0: only the time shares)", 0, 10_000_000))
     refine_passes: int = field(default=2, metadata=meta("Local search: at most this many windowed passes after the snap", 0, 100))
-    schedule_window: int = field(default=3, metadata=meta("Obstacle worlds (free cells): first a schedule from a graph search over the cells and the formula's automaton, then the fine MILP with every binary within this many steps of it (0: off, straight to the coarse plans)", 0, 40))
+    schedule_window: int = field(default=2, metadata=meta("Obstacle worlds (free cells): first a schedule from a graph search over the cells and the formula's automaton, then the fine MILP with every binary within this many steps of it (0: off, straight to the coarse plans)", 0, 40))
     snap_hold: int = field(default=4, metadata=meta("Snap: the coarse plan's region memberships stay fixed at fine steps where they hold for this many steps on either side, so only its switch times move (a faster first MILP; snapped again without it when that has no plan). 0: the snap may drop any membership", 0, 400))
 
     def __post_init__(self) -> None:

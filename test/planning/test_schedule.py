@@ -143,3 +143,13 @@ def test_two_floor_visit_in_the_walls_world_is_planned_from_the_schedule(monkeyp
     assert stages == ["Attempt"]  # the schedule stage gave the plan
     assert r.status.value in ("optimal", "feasible") and r.verified
     assert w.regions["purple_room"].contains(r.states[:, :3], 1e-5).any()
+
+
+def test_many_automata_built_and_dropped_keep_answering():
+    # conditions are decoded at construction: automata dropped by the cache leave nothing behind
+    names = ["a", "b", "c", "d"]
+    for i in range(80):
+        x, y = names[i % 4], names[(i + 1 + i // 4) % 4]
+        aut = Buchi(parse_infix(f"F ( {x} & F {y} ) & G ! c" if "c" not in (x, y) else f"F {x} & F {y}"))
+        q = aut.start(frozenset())
+        assert q and not any(aut.hover_ok(s, frozenset()) for s in q)
