@@ -29,6 +29,7 @@ import numpy as np
 from ..ltl.ast import Formula, atoms
 from ..ltl.errors import LTLSyntaxError
 from ..ltl.infix import parse_infix, print_infix
+from ..ltl.spot_bridge import parse_spot
 from .certify import Attempt, certified_target, effort_bound, finish
 from .config import PlannerConfig
 from .dynamics import DOUBLE_INTEGRATOR, POS, VEL, start_state
@@ -106,7 +107,10 @@ class Planner:
         if isinstance(formula, str):
             text = formula
             try:
-                formula = parse_infix(text)
+                try:
+                    formula = parse_infix(text)
+                except LTLSyntaxError:  # Spot syntax too (W, M, R, <->, xor rewritten), as planner_node reads
+                    formula = parse_spot(text)  # its ltl topic; what neither reads raises our positioned error
                 if atoms(formula) - set(self.world.regions):
                     try:  # Spot's compact ``Fred_room``: split it against the world's APs
                         formula = parse_infix(text, known_atoms=self.world.regions)
@@ -115,6 +119,8 @@ class Planner:
             except LTLSyntaxError as e:
                 raise PlanError(ErrorKind.MALFORMED_FORMULA,
                                 f"malformed formula: {e.message} at position {e.position}") from None
+            except ValueError as e:  # too large once rewritten, or a Spot operator outside LTL
+                raise PlanError(ErrorKind.MALFORMED_FORMULA, f"unsupported formula: {e}") from None
         try:
             text = print_infix(formula) if not isinstance(formula, str) else formula
             unknown = sorted(atoms(formula) - set(self.world.regions))

@@ -159,3 +159,19 @@ def test_cbc_time_limit_with_an_incumbent_is_feasible_not_timeout():
     r = Planner(cfg).plan("~ ( green_room ) U ( orange_room )")
     assert r.status in (PlanStatus.FEASIBLE, PlanStatus.OPTIMAL), r.reason
     assert r.verified
+
+
+def test_spot_only_operators_are_read_as_the_planner_node_reads_them():
+    """`W` (and M, R, <->, xor) are Spot syntax our infix lacks: `plan` reads them as planner_node does,
+    rewritten into the core's operators; an operator outside LTL is an error, not an exception."""
+    from nl2ltl_ros.planning import Planner, PlannerConfig, PlanStatus
+    from nl2ltl_ros.planning.results import ErrorKind
+
+    planner = Planner(PlannerConfig(horizon=10, time_limit=10.0))
+    weak = planner.plan("F(blue_room) & (!red_room W blue_room)")
+    assert weak.status in (PlanStatus.OPTIMAL, PlanStatus.FEASIBLE) and weak.verified, weak.reason
+    assert "W" not in weak.formula and "U" in weak.formula  # a W b = a U b | G a
+    bad = planner.plan("{blue_room[*2]}")  # a SERE: not LTL
+    assert bad.status is PlanStatus.ERROR and bad.error_kind is ErrorKind.MALFORMED_FORMULA, bad.reason
+    typo = planner.plan("F ( blue_room & ")
+    assert typo.status is PlanStatus.ERROR and "position" in typo.reason
