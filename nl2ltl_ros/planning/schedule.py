@@ -16,10 +16,11 @@ each segment's word), by time.  Hover: the first ``(w, q)`` popped with ``σ(w)^
 accepting product edges ``(u, q) → (v, q')`` a second Dijkstra from ``(v, q')`` back to
 ``(u, q)`` closes the cycle; the cheapest prefix + cycle wins.
 
-Then (:mod:`.timeline`): the path is shortened within the cells (kept only when the automaton
-still accepts its words), timed by per-axis rest-to-rest runs, rests ``dt`` at its region visits,
-and its positions at the fine knots ``k·dt`` (times kept when they fit ``T·dt``, else compressed;
-a lasso scaled to close at ``T``) are a plan at the fine steps for
+Then (:mod:`.timeline`): the path is shortened within the cells, its region visits moving inside
+their regions (kept only when the automaton still accepts its words), timed by per-axis
+rest-to-rest runs, rests ``dt`` at its region visits, and its positions at the fine knots ``k·dt``
+(a hovering path stretched or compressed to ``FILL`` of ``T·dt``, a lasso scaled to close at
+``T``) are a plan at the fine steps for
 :func:`~.refine.restrict_to_schedule`, whose window lets every switch move by
 ``± schedule_window`` steps.  Nothing here is a proof: the MILP and the verifier decide; no
 schedule (None) or no restricted plan falls through to the coarse MILPs.
@@ -170,11 +171,11 @@ def first_schedule(formula: Formula, world: World, cfg: PlannerConfig, x0: np.nd
     for k in range(1, len(points)):  # a waypoint that touches a region its moves do not cross
         around = [letter(0.5 * (points[k] + points[j])) for j in (k - 1, k + 1) if j < len(points)]
         visit[k] |= any(not letter(points[k]) <= m for m in around)
-    keep = set(np.flatnonzero(visit).tolist()) | {0} | (set() if loop is None else {loop, len(points) - 1})
-    short = smooth(points, lo, hi, keep, lambda p: [r.box for r in regions if r.contains(p, BOUNDARY_TOL)])
+    fixed = {0} | (set() if loop is None else {loop, len(points) - 1})  # visits move, inside their regions
+    short = smooth(points, lo, hi, fixed, lambda p: [r.box for r in regions if r.contains(p, BOUNDARY_TOL)])
     if accepts(buchi(formula), names, regions, short, loop):
         points = short
-    return stamp(points, loop, cfg, x0, MAX_STRETCH, dwell=keep - {0})
+    return stamp(points, loop, cfg, x0, MAX_STRETCH, dwell=(set(np.flatnonzero(visit).tolist()) | fixed) - {0})
 
 
 def scheduled(planner, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, times: tuple, timing):

@@ -9,7 +9,7 @@ still accepts its words.
 
 Times.  Flown without stopping, an axis must be at rest only where it reverses or pauses.  Per
 axis ``i``, the moves whose ``i``-components have one sign form a *run* of length ``D``, flown
-rest-to-rest (bang-bang, :func:`~.schedule.travel_time`); a move takes the longest time any axis
+rest-to-rest (bang-bang, :func:`~.waypoints.travel_time`); a move takes the longest time any axis
 spends on its part of a run::
 
         t_k = max_i [θ_i(X_{i,k+1}) − θ_i(X_{i,k})],    θ(x): the time a rest-to-rest run
@@ -29,6 +29,11 @@ from .results import PlanResult, PlanStatus
 
 INSET = 0.1  # m; waypoints stay this far inside their boxes (at most a quarter of the side)
 SWEEPS = 60
+# a hovering path is stretched (or compressed) to this share of the horizon: slower is cheaper in
+# effort, and the rest leaves slack for the time estimate (walls dataset, 14 formulas: effort 0.97x
+# the coarse-to-fine plans' at 0.9, 1.42x with the estimated times kept; at 1.0 five of eight
+# formulas the old pipeline timed out on were lost, at 0.9 none)
+FILL = 0.9
 
 
 def smooth(points: np.ndarray, lo: np.ndarray, hi: np.ndarray, keep: set, boxes_of) -> np.ndarray:
@@ -92,8 +97,8 @@ def stamp(points: np.ndarray, loop: Optional[int], cfg: PlannerConfig, x0: np.nd
           max_stretch: float, dwell=()) -> Optional[PlanResult]:
     """The path at the fine knots ``k·dt`` (straight moves at constant speed), as a plan at the fine
     steps for :func:`~.refine.restrict_to_schedule`; None when its time exceeds ``max_stretch``
-    horizons.  A hovering path keeps its times when they fit (then waits at its end), else it is
-    compressed to fit; a lasso (``loop``: the waypoint its cycle starts from) ends at ``T``.  The
+    horizons.  A hovering path is scaled to end at ``FILL`` of the horizon (then waits at its end); a
+    lasso (``loop``: the waypoint its cycle starts from) is scaled to end at ``T``.  The
     path rests ``dt`` at the waypoints in ``dwell`` (region visits), so a knot lies on each."""
     T, dt = int(cfg.horizon), float(cfg.dt)
     points = np.asarray(points, float)
@@ -102,7 +107,7 @@ def stamp(points: np.ndarray, loop: Optional[int], cfg: PlannerConfig, x0: np.nd
     total, H = float(seg.sum()), T * dt - len(rest) * dt
     if H <= 0 or total > max_stretch * H:
         return None
-    scale = H / total if (loop is not None or total > H) and total > 0 else 1.0
+    scale = (H if loop is not None else FILL * H) / total if total > 0 else 1.0
     times = np.concatenate([[0.0], np.cumsum(seg * scale)])
     for k in rest[::-1]:  # rest at waypoint k: it appears twice, dt apart
         times = np.concatenate([times[:k + 1], times[k:] + dt])
