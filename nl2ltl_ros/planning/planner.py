@@ -5,9 +5,9 @@ Stages, each a method and each timed in :class:`~.results.Timing`:
 1. ``_parse``: text → formula, atoms checked against the world (ERROR, no model built);
 2. ``_start_state``: the start checked (ERROR);
 3. geometric pre-checks (:mod:`.precheck`): INFEASIBLE with a proof;
-4. ``_search``: in obstacle worlds first the fine MILP near a schedule found by a graph search over
-   the free cells (:mod:`.schedule`); then the coarse-to-fine shortcut (:mod:`.refine`: a coarse plan, resampled to
-   the fine steps, then snapped and improved by local search with fine MILPs near its
+4. ``_search``: in obstacle worlds first the fine MILP near a schedule found by a graph search
+   over the free cells (:mod:`.schedule`); then the coarse-to-fine shortcut (:mod:`.refine`: a
+   coarse plan, resampled to the fine steps, then snapped and improved by local search with fine MILPs near its
    schedule; with obstacles a second, finer coarse plan when the first fails), else the full lasso MILP
    (:mod:`.encoding`) for each allowed loop kind, within what is left of ``time_limit``;
    it ends in one :class:`~.solve.SolveOutcome`;
