@@ -22,6 +22,11 @@ from ..ltl.ast import Formula
 from ..ltl.spot_bridge import to_spot
 
 Letter = frozenset
+MAX_EDGES = 20_000  # beyond it decoding the edges and the search cost more than the MILP stages
+
+
+class AutomatonTooLarge(ValueError):
+    """The formula's automaton is too large for a schedule search worth its time."""
 
 
 class Buchi:
@@ -31,7 +36,11 @@ class Buchi:
         import spot  # deferred, as in :mod:`..ltl.spot_bridge`
         from spot import buddy
 
-        aut = spot.translate(to_spot(formula), "Buchi", "state-based", "small")
+        # "low": no minimisation. "small" spent 5.7 s on (F a | G b) & … (4 pairs) and cannot be
+        # interrupted within the planner's time limit; a bigger automaton only costs the search a little
+        aut = spot.translate(to_spot(formula), "Buchi", "state-based", "low")
+        if aut.num_edges() > MAX_EDGES:
+            raise AutomatonTooLarge(f"{aut.num_edges()} edges (at most {MAX_EDGES})")
         self.init = int(aut.get_init_state_number())
         self.n = int(aut.num_states())
         d = aut.get_dict()

@@ -37,7 +37,7 @@ import numpy as np
 
 from ..ltl.ast import Atom, Binary, Formula, Unary, atoms
 from ..ltl.grammar import Op
-from .automaton import buchi
+from .automaton import AutomatonTooLarge, buchi
 from .cells import free_cells
 from .config import PlannerConfig
 from .results import PlanResult
@@ -47,6 +47,9 @@ from .world import BOUNDARY_TOL, World
 
 LASSO_CANDIDATES = 12  # accepting product edges tried as the closing edge of a cycle
 MAX_STRETCH = 1.5  # a path estimated longer than this many horizons is given up
+# more atoms: Spot's automaton can grow past what a search (and its uninterruptible translation) is worth
+# (8 responses over 16 atoms: 31 s and 1152 states; the suite's largest task has 7 atoms)
+MAX_ATOMS = 8
 
 def _dijkstra(g: ScheduleGraph, aut, sources: dict, cost: np.ndarray, stop=None):
     """Shortest times over ``(waypoint, state)`` from ``sources {node: time}``; ``stop(node)`` ends
@@ -101,10 +104,13 @@ def search(formula: Formula, world: World, cfg: PlannerConfig, start: np.ndarray
 
     ``loop``: ``hover`` (end at rest), ``free`` (a lasso), ``auto`` (hover, else a lasso)."""
     cells = free_cells(world, cfg.margin)
-    if cells is None:
+    if cells is None or len(atoms(formula)) > MAX_ATOMS:
+        return None
+    try:
+        aut = buchi(formula)
+    except AutomatonTooLarge:
         return None
     g = ScheduleGraph(world, atoms(formula), *cells, start, avoid=negated_atoms(formula))
-    aut = buchi(formula)
     v, a = float(cfg.max_velocity), float(cfg.max_acceleration)
     cost = travel_time(g.P[None, :, :] - g.P[:, None, :], v, a)
     sources = {(0, q): 0.0 for q in aut.start(g.letters[0])}

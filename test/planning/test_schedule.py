@@ -153,3 +153,25 @@ def test_many_automata_built_and_dropped_keep_answering():
         aut = Buchi(parse_infix(f"F ( {x} & F {y} ) & G ! c" if "c" not in (x, y) else f"F {x} & F {y}"))
         q = aut.start(frozenset())
         assert q and not any(aut.hover_ok(s, frozenset()) for s in q)
+
+
+def test_formulas_whose_automaton_would_be_costly_get_no_schedule():
+    """Spot's translation cannot be interrupted within the time limit: a formula over more than
+    MAX_ATOMS atoms, or whose automaton has more than MAX_EDGES edges, gets no schedule (the MILP
+    stages follow)."""
+    from nl2ltl_ros.ltl import parse_infix
+    from nl2ltl_ros.planning import PlannerConfig, load_world
+    from nl2ltl_ros.planning import automaton, schedule
+
+    world = load_world("drone_walls")
+    names = sorted(world.regions)
+    many = parse_infix(" & ".join(f"F {n}" for n in names[: schedule.MAX_ATOMS + 1]))
+    assert schedule.search(many, world, PlannerConfig(world="drone_walls"), np.asarray(world.start, float)) is None
+    old, automaton.MAX_EDGES = automaton.MAX_EDGES, 3
+    try:
+        automaton.buchi.cache_clear()
+        two = parse_infix(f"F {names[0]} & F {names[1]}")
+        assert schedule.search(two, world, PlannerConfig(world="drone_walls"), np.asarray(world.start, float)) is None
+    finally:
+        automaton.MAX_EDGES = old
+        automaton.buchi.cache_clear()
