@@ -152,14 +152,14 @@ class Planner:
         """Coarse-to-fine first (any failure falls through), then the full MILP per loop kind."""
         from .solve import Outcome
 
-        note = ""
+        note = first = ""  # first: what the free-cell schedule said, kept in front of the later notes
         shortcut_end = time.perf_counter() + (cfg.coarse_time_share + cfg.refine_time_share) * cfg.time_limit
         t_stage = time.perf_counter()
         if cfg.schedule_window > 0 and coarse_configs(cfg, formula, self.world):  # X-free, shortcut on
             found = scheduled(self, formula, cfg, x0, (t_stage, shortcut_end, deadline), timing)
             if isinstance(found, Attempt):
                 return found
-            note = found
+            first = found
         for ccfg, retry in coarse_configs(cfg, formula, self.world):
             if deadline - time.perf_counter() < MIN_PASS:
                 break
@@ -193,7 +193,7 @@ class Planner:
             out = self._solve(formula, cfg, x0, hover, deadline, timing)
             if out.outcome is not Outcome.INFEASIBLE:
                 break
-        return Attempt(out, hover, note=note)
+        return Attempt(out, hover, note=first + note)
 
     def _seed(self, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, hover: bool, coarse: PlanResult,
               deadline: float, timing: Timing, target: float):

@@ -41,7 +41,7 @@ from .automaton import AutomatonTooLarge, buchi
 from .cells import free_cells
 from .config import PlannerConfig
 from .results import PlanResult
-from .timeline import smooth, stamp
+from .timeline import duration, smooth, stamp
 from .waypoints import ScheduleGraph, segment_word, travel_time
 from .world import BOUNDARY_TOL, World
 
@@ -160,10 +160,11 @@ def accepts(aut, names, regions, points: np.ndarray, loop: Optional[int]) -> boo
     return any(acc and (q, False) in at_loop for q, acc in closed)
 
 
-def first_schedule(formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarray) -> Optional[PlanResult]:
+def first_schedule(formula: Formula, world: World, cfg: PlannerConfig, x0: np.ndarray,
+                   found_s: Optional[list] = None) -> Optional[PlanResult]:
     """The schedule as a plan at the fine steps (:func:`~.timeline.stamp`), or None (no free cells,
     none found, too long).  The path is shortened (:func:`~.timeline.smooth`) when the automaton
-    still accepts it."""
+    still accepts it.  ``found_s``: gets the found path's duration at the limits [s], if one was found."""
     x0 = np.asarray(x0, float)
     found = search(formula, world, cfg, x0[:3], cfg.loop)
     if found is None:
@@ -181,7 +182,10 @@ def first_schedule(formula: Formula, world: World, cfg: PlannerConfig, x0: np.nd
     short = smooth(points, lo, hi, fixed, lambda p: [r.box for r in regions if r.contains(p, BOUNDARY_TOL)])
     if accepts(buchi(formula), names, regions, short, loop):
         points = short
-    return stamp(points, loop, cfg, x0, MAX_STRETCH, dwell=(set(np.flatnonzero(visit).tolist()) | fixed) - {0})
+    dwell = (set(np.flatnonzero(visit).tolist()) | fixed) - {0}
+    if found_s is not None:
+        found_s.append(duration(points, cfg, dwell))
+    return stamp(points, loop, cfg, x0, MAX_STRETCH, dwell=dwell)
 
 
 def scheduled(planner, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, times: tuple, timing):
@@ -194,9 +198,15 @@ def scheduled(planner, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, tim
     from .planner import COARSE_RETRY_END
 
     t_stage, shortcut_end, deadline = times
+    found_s: list = []
     with timing.stage("coarse"):
-        sched = first_schedule(formula, planner.world, cfg, x0)
+        sched = first_schedule(formula, planner.world, cfg, x0, found_s)
     if sched is None:
+        horizon_s = cfg.horizon * cfg.dt
+        if found_s and found_s[0] > horizon_s:  # say so: the user can lengthen the horizon, we cannot
+            return (f" (the free-cell schedule, moving from rest to rest at the speed and acceleration limits, "
+                    f"takes about {found_s[0]:.0f} s, more than the {horizon_s:g} s horizon: a longer horizon "
+                    f"or dt may plan it)")
         return ""
     hover = sched.loop_index == cfg.horizon - 1
     target = certified_target(effort_bound(formula, planner.world, cfg, x0, hover), cfg)

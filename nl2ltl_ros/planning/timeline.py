@@ -93,6 +93,12 @@ def move_times(points: np.ndarray, v: float, a: float) -> np.ndarray:
     return out
 
 
+def duration(points: np.ndarray, cfg: PlannerConfig, dwell=()) -> float:
+    """Seconds the path takes at the limits: its rest-to-rest moves plus a ``dt`` rest per visit."""
+    seg = move_times(np.asarray(points, float), float(cfg.max_velocity), float(cfg.max_acceleration))
+    return float(seg.sum()) + float(cfg.dt) * len([k for k in dwell if 0 < k < len(points) - 1])
+
+
 def stamp(points: np.ndarray, loop: Optional[int], cfg: PlannerConfig, x0: np.ndarray,
           max_stretch: float, dwell=()) -> Optional[PlanResult]:
     """The path at the fine knots ``k·dt`` (straight moves at constant speed), as a plan at the fine

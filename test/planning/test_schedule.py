@@ -175,3 +175,18 @@ def test_formulas_whose_automaton_would_be_costly_get_no_schedule():
     finally:
         automaton.MAX_EDGES = old
         automaton.buchi.cache_clear()
+
+
+def test_a_schedule_longer_than_the_horizon_is_reported_with_what_to_change():
+    """The walls patrol's cycle does not fit T·dt = 20 s: no schedule is tried, and the reason tells the
+    user the estimate and that a longer horizon or dt may plan it (it does: T = 60 plans it)."""
+    world = load_world("drone_walls")
+    cfg = PlannerConfig(world="drone_walls", time_limit=1.0)
+    patrol = parse_infix("G F landmark_1 & G F landmark_3")
+    found_s: list = []
+    assert first_schedule(patrol, world, cfg, start_state(world.start), found_s) is None
+    assert found_s and found_s[0] > cfg.horizon * cfg.dt
+    r = Planner(cfg, world).plan(patrol)
+    assert not r.ok and "longer horizon or dt" in r.reason and f"about {found_s[0]:.0f} s" in r.reason, r.reason
+    longer = PlannerConfig(world="drone_walls", horizon=60)
+    assert first_schedule(patrol, world, longer, start_state(world.start)) is not None
