@@ -204,9 +204,9 @@ def scheduled(planner, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, tim
     if sched is None:
         horizon_s = cfg.horizon * cfg.dt
         if found_s and found_s[0] > horizon_s:  # say so: the user can lengthen the horizon, we cannot
-            return (f" (the free-cell schedule, moving from rest to rest at the speed and acceleration limits, "
-                    f"takes about {found_s[0]:.0f} s, more than the {horizon_s:g} s horizon: a longer horizon "
-                    f"or dt may plan it)")
+            return (f" (the free-cell schedule takes about {found_s[0]:.0f} s at the speed and acceleration "
+                    f"limits (an estimate), more than the {horizon_s:g} s horizon: a longer horizon or dt "
+                    f"may plan it)")
         return ""
     hover = sched.loop_index == cfg.horizon - 1
     target = certified_target(effort_bound(formula, planner.world, cfg, x0, hover), cfg)
