@@ -94,7 +94,8 @@ def move_times(points: np.ndarray, v: float, a: float) -> np.ndarray:
 
 
 def duration(points: np.ndarray, cfg: PlannerConfig, dwell=()) -> float:
-    """Seconds the path takes at the limits: its rest-to-rest moves plus a ``dt`` rest per visit."""
+    """Seconds the path takes at the limits (its moves timed as :func:`stamp` times them, per-axis runs) plus a
+    ``dt`` rest per visit: the estimate :func:`stamp` compares with the horizon."""
     seg = move_times(np.asarray(points, float), float(cfg.max_velocity), float(cfg.max_acceleration))
     return float(seg.sum()) + float(cfg.dt) * len([k for k in dwell if 0 < k < len(points) - 1])
 
