@@ -2,7 +2,8 @@
 
 * exact    — the parsed output equals the gold formula as an AST;
 * semantic — Spot says the two are equivalent (catches e.g. reordered ``&``);
-* top-k    — the gold formula is among the first k candidates;
+* top-k    — the gold formula is among the first k candidates, up to the order of ``&`` / ``|``
+  operands (the translator pools such orders into one candidate, :func:`~..ltl.ast.ac_key`);
 plus a per-structure breakdown and the most frequent confusions.
 """
 
@@ -13,6 +14,7 @@ from collections import Counter, defaultdict
 from pathlib import Path
 from typing import Optional
 
+from ..ltl.ast import ac_key
 from ..ltl.spot_bridge import equivalent
 from .config import TranslatorConfig
 from .data import load_examples
@@ -43,7 +45,7 @@ def evaluate_model(model_dir, data_file, decoding: str = "trie", top_k: int = 5,
             s = dom.structure_of(ex.formula)
             row = per[s.name if s else "(outside the formula set)"]
             row[0] += 1
-            gold_txt = dom.print(ex.formula, "raw")
+            gold_txt, gold_key = dom.print(ex.formula, "raw"), ac_key(ex.formula)
             if r.formula is not None:
                 parsed += 1
             hit = r.formula == ex.formula
@@ -58,7 +60,7 @@ def evaluate_model(model_dir, data_file, decoding: str = "trie", top_k: int = 5,
                 semantic += equiv_cache[key]
             if not hit:
                 confusions[(gold_txt, r.raw if r.formula is not None else f"<error: {r.error[:60]}>")] += 1
-            if any(c.formula == ex.formula for c in r.candidates[:top_k]):
+            if any(c.formula is not None and ac_key(c.formula) == gold_key for c in r.candidates[:top_k]):
                 topk += 1
         bar.update(len(chunk))
     bar.close()

@@ -38,3 +38,32 @@ def test_operand_orders_of_and_or_pool_into_one_meaning(tiny_embedded):
     assert cands[0].probability == pytest.approx(math.exp(-1.0) + math.exp(-1.2))
     result = tr._result("go to blue and stay on the second floor", cands, 1.0)
     assert result.raw == swapped  # pooled, the meaning outweighs the until it trailed beam by beam
+
+
+def test_evaluate_counts_a_pooled_operand_order_in_the_top_k(tmp_path):
+    """A candidate stands for every order of its `&` / `|` operands, so top-k finds the gold `| R Y`
+    in a pooled `| Y R`; exact match still tells the two apart, and another meaning is no hit."""
+    import json
+    from types import SimpleNamespace
+
+    from nl2ltl_ros.domain import load_domain
+    from nl2ltl_ros.translation.evaluation import evaluate_model
+    from nl2ltl_ros.translation.results import Candidate, TranslationResult, TranslationStatus
+
+    dom = load_domain("cleanup")
+    gold, swapped, other = "F & | R Y F B", "F & | Y R F B", "F & | R Y F C"
+    data = tmp_path / "rows.jsonl"
+    data.write_text("".join(json.dumps({"natural": f"cmd {i}", "raw_ltl": gold}) + "\n" for i in range(2)))
+    answers = {"cmd 0": swapped, "cmd 1": other}
+
+    def translate_batch(texts, batch_size=None):
+        out = []
+        for t in texts:
+            f = dom.parse(answers[t], "raw")
+            out.append(TranslationResult(TranslationStatus.OK, t, "stub", formula=f, raw=answers[t],
+                                         candidates=[Candidate(answers[t], None, -0.1, 0.9, f)]))
+        return out
+
+    stub = SimpleNamespace(domain=dom, syntax="raw", translate_batch=translate_batch)
+    m = evaluate_model("stub", data, top_k=5, translator=stub, progress=False)
+    assert m["exact"] == 0.0 and m["semantic"] == 0.5 and m["top_k_accuracy"] == 0.5
