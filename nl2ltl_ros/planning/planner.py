@@ -155,12 +155,13 @@ class Planner:
         note = first = ""  # first: what the free-cell schedule said, kept in front of the later notes
         shortcut_end = time.perf_counter() + (cfg.coarse_time_share + cfg.refine_time_share) * cfg.time_limit
         t_stage = time.perf_counter()
-        if cfg.schedule_window > 0 and coarse_configs(cfg, formula, self.world):  # X-free, shortcut on
+        configs = coarse_configs(cfg, formula, self.world)
+        if cfg.schedule_window > 0 and configs:  # X-free, shortcut on
             found = scheduled(self, formula, cfg, x0, (t_stage, shortcut_end, deadline), timing)
             if isinstance(found, Attempt):
                 return found
             first = found
-        for ccfg, retry in coarse_configs(cfg, formula, self.world):
+        for ccfg, retry in configs:
             if deadline - time.perf_counter() < MIN_PASS:
                 break
             with timing.stage("coarse"):

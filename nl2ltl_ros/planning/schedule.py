@@ -35,14 +35,14 @@ from typing import Optional
 
 import numpy as np
 
-from ..ltl.ast import Atom, Binary, Formula, Unary, atoms
-from ..ltl.grammar import Op
+from ..ltl.ast import Formula, atoms
+from .analysis import polarity
 from .automaton import AutomatonTooLarge, buchi
 from .cells import free_cells
 from .config import PlannerConfig
 from .results import PlanResult
 from .timeline import duration, smooth, stamp
-from .waypoints import ScheduleGraph, segment_word, travel_time
+from .waypoints import ScheduleGraph, letter_of, segment_word, travel_time
 from .world import BOUNDARY_TOL, World
 
 LASSO_CANDIDATES = 12  # accepting product edges tried as the closing edge of a cycle
@@ -50,6 +50,7 @@ MAX_STRETCH = 1.5  # a path estimated longer than this many horizons is given up
 # more atoms: Spot's automaton can grow past what a search (and its uninterruptible translation) is worth
 # (8 responses over 16 atoms: 31 s and 1152 states; the suite's largest task has 7 atoms)
 MAX_ATOMS = 8
+
 
 def _dijkstra(g: ScheduleGraph, aut, sources: dict, cost: np.ndarray, stop=None):
     """Shortest times over ``(waypoint, state)`` from ``sources {node: time}``; ``stop(node)`` ends
@@ -87,17 +88,6 @@ def _path(parent: dict, node) -> list:
     return out[::-1]
 
 
-def negated_atoms(f: Formula, negative: bool = False) -> set:
-    """Atoms that occur under an odd number of negations (``→``'s left side counts as one)."""
-    if isinstance(f, Atom):
-        return {f.name} if negative else set()
-    if isinstance(f, Unary):
-        return negated_atoms(f.operand, negative ^ (f.op is Op.NOT))
-    if isinstance(f, Binary):
-        return negated_atoms(f.left, negative ^ (f.op is Op.IMPLIES)) | negated_atoms(f.right, negative)
-    return set()
-
-
 def search(formula: Formula, world: World, cfg: PlannerConfig, start: np.ndarray, loop: str = "auto"):
     """``(waypoints (m, 3), loop point index or None, visit flags (m,))`` of the fastest schedule
     found, or None (visits: the start and the region points, which the path must not cut).
@@ -110,7 +100,8 @@ def search(formula: Formula, world: World, cfg: PlannerConfig, start: np.ndarray
         aut = buchi(formula)
     except AutomatonTooLarge:
         return None
-    g = ScheduleGraph(world, atoms(formula), *cells, start, avoid=negated_atoms(formula))
+    negated = {n for n, signs in polarity(formula).items() if -1 in signs}
+    g = ScheduleGraph(world, atoms(formula), *cells, start, avoid=negated)
     v, a = float(cfg.max_velocity), float(cfg.max_acceleration)
     cost = travel_time(g.P[None, :, :] - g.P[:, None, :], v, a)
     sources = {(0, q): 0.0 for q in aut.start(g.letters[0])}
@@ -144,7 +135,9 @@ def accepts(aut, names, regions, points: np.ndarray, loop: Optional[int]) -> boo
     """Whether the automaton accepts the path's words: ending hovering at its last point
     (``loop`` None), or closing the cycle from waypoint ``loop`` to the end through an accepting
     transition (the last point is the loop point)."""
-    letter = lambda p: frozenset(n for n, r in zip(names, regions) if r.contains(p, BOUNDARY_TOL))  # noqa: E731
+    def letter(p):
+        return letter_of(names, regions, p)
+
     words = [segment_word(names, regions, p, q) for p, q in zip(points[:-1], points[1:])]
     states = {(q, False) for q in aut.start(letter(points[0]))}
     at_loop = states if loop == 0 else set()
@@ -164,7 +157,7 @@ def first_schedule(formula: Formula, world: World, cfg: PlannerConfig, x0: np.nd
                    found_s: Optional[list] = None) -> Optional[PlanResult]:
     """The schedule as a plan at the fine steps (:func:`~.timeline.stamp`), or None (no free cells,
     none found, too long).  The path is shortened (:func:`~.timeline.smooth`) when the automaton
-    still accepts it.  ``found_s``: gets the found path's duration at the limits [s], if one was found."""
+    still accepts it.  ``found_s``: gets the found path's duration at the limits [s] when it was too long."""
     x0 = np.asarray(x0, float)
     found = search(formula, world, cfg, x0[:3], cfg.loop)
     if found is None:
@@ -174,7 +167,9 @@ def first_schedule(formula: Formula, world: World, cfg: PlannerConfig, x0: np.nd
     lo, hi = free_cells(world, cfg.margin)
     names = sorted(atoms(formula))
     regions = [world.regions[n] for n in names]
-    letter = lambda p: frozenset(n for n, r in zip(names, regions) if r.contains(p, BOUNDARY_TOL))  # noqa: E731
+    def letter(p):
+        return letter_of(names, regions, p)
+
     for k in range(1, len(points)):  # a waypoint that touches a region its moves do not cross
         around = [letter(0.5 * (points[k] + points[j])) for j in (k - 1, k + 1) if j < len(points)]
         visit[k] |= any(not letter(points[k]) <= m for m in around)
@@ -183,9 +178,10 @@ def first_schedule(formula: Formula, world: World, cfg: PlannerConfig, x0: np.nd
     if accepts(buchi(formula), names, regions, short, loop):
         points = short
     dwell = (set(np.flatnonzero(visit).tolist()) | fixed) - {0}
-    if found_s is not None:
+    plan = stamp(points, loop, cfg, x0, MAX_STRETCH, dwell=dwell)
+    if plan is None and found_s is not None:  # too long: its estimate, for the user's note
         found_s.append(duration(points, cfg, dwell))
-    return stamp(points, loop, cfg, x0, MAX_STRETCH, dwell=dwell)
+    return plan
 
 
 def scheduled(planner, formula: Formula, cfg: PlannerConfig, x0: np.ndarray, times: tuple, timing):

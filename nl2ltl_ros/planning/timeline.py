@@ -97,7 +97,12 @@ def duration(points: np.ndarray, cfg: PlannerConfig, dwell=()) -> float:
     """Seconds the path takes at the limits (its moves timed as :func:`stamp` times them, per-axis runs) plus a
     ``dt`` rest per visit: the estimate :func:`stamp` compares with the horizon."""
     seg = move_times(np.asarray(points, float), float(cfg.max_velocity), float(cfg.max_acceleration))
-    return float(seg.sum()) + float(cfg.dt) * len([k for k in dwell if 0 < k < len(points) - 1])
+    return float(seg.sum()) + float(cfg.dt) * len(_rests(dwell, len(points)))
+
+
+def _rests(dwell, n: int) -> list:
+    """The waypoints of ``dwell`` the path rests at, in order (not its ends)."""
+    return [k for k in sorted(dwell) if 0 < k < n - 1]
 
 
 def stamp(points: np.ndarray, loop: Optional[int], cfg: PlannerConfig, x0: np.ndarray,
@@ -110,7 +115,7 @@ def stamp(points: np.ndarray, loop: Optional[int], cfg: PlannerConfig, x0: np.nd
     T, dt = int(cfg.horizon), float(cfg.dt)
     points = np.asarray(points, float)
     seg = move_times(points, float(cfg.max_velocity), float(cfg.max_acceleration))
-    rest = [k for k in sorted(dwell) if 0 < k < len(points) - 1]
+    rest = _rests(dwell, len(points))
     total, H = float(seg.sum()), T * dt - len(rest) * dt
     if H <= 0 or total > max_stretch * H:
         return None

@@ -88,11 +88,8 @@ class ScheduleGraph:
         member = cells_holding(lo, hi, self.P)
         self.adj = (member.astype(int) @ member.T.astype(int)) > 0
         np.fill_diagonal(self.adj, False)
-        self.letters = [self._letter(p) for p in self.P]
+        self.letters = [letter_of(self.names, self.regions, p) for p in self.P]
         self._words: dict = {}
-
-    def _letter(self, p: np.ndarray) -> frozenset:
-        return frozenset(n for n, r in zip(self.names, self.regions) if r.contains(p, BOUNDARY_TOL))
 
     def word(self, i: int, j: int) -> tuple:
         """The letters along the segment from waypoint ``i`` to ``j``, repeats merged."""
@@ -100,6 +97,11 @@ class ScheduleGraph:
         if key not in self._words:
             self._words[key] = segment_word(self.names, self.regions, self.P[i], self.P[j])
         return self._words[key]
+
+
+def letter_of(names, regions, p: np.ndarray) -> frozenset:
+    """The letter of point ``p``: the ``names`` whose regions hold it."""
+    return frozenset(n for n, r in zip(names, regions) if r.contains(p, BOUNDARY_TOL))
 
 
 def segment_word(names, regions, p: np.ndarray, q: np.ndarray) -> tuple:
