@@ -66,7 +66,7 @@ class Translator:
         self.rechecked = 0  # commands decoded again in float32 (auto precision), for the benchmarks
         self._lock = threading.Lock()
         self._reads: dict = {}  # beam token ids -> (key, text, formula, ltl), see _read
-        self._formula_ids: dict = {}  # formula -> its merge key in _candidates
+        self._meaning_ids: dict = {}  # ac_key of a formula -> its merge key in _candidates
         self._keys = itertools.count()
         cal = manifest.calibration or {}
         self.temperature = temperature_of(cal) if self.config.calibrated else 1.0
@@ -222,9 +222,9 @@ class Translator:
             try:
                 f = self.domain.parse(text, self.syntax)
                 meaning = ac_key(f)
-                key = self._formula_ids.get(meaning)
+                key = self._meaning_ids.get(meaning)
                 if key is None:  # numbered on, never reused: a key cannot name two meanings
-                    key = self._formula_ids[meaning] = next(self._keys)
+                    key = self._meaning_ids[meaning] = next(self._keys)
                 hit = (key, text, f, to_spot_string(f))
             except (LTLSyntaxError, KeyError, ValueError):
                 hit = (text, text, None, None)
@@ -233,7 +233,7 @@ class Translator:
 
     def _candidates(self, beams) -> list[Candidate]:
         if len(self._reads) >= 100_000:  # grammar/none decoding: unbounded outputs (cleared between calls)
-            self._reads, self._formula_ids = {}, {}
+            self._reads, self._meaning_ids = {}, {}
         merged: dict = {}
         ranked = sorted(beams, key=lambda b: -b[1])
         # slots no hypothesis reached keep the search's -1e9 start score (probability 0): not candidates
