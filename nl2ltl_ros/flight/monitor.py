@@ -28,8 +28,9 @@ from typing import Optional
 
 import numpy as np
 
-from ..ltl import parse_spot
-from ..ltl.ast import Atom, Binary, Constant, Formula, Unary, atoms, subformulas
+from ..ltl import MAX_NODES, parse_spot
+from ..ltl.ast import Atom, Binary, Constant, Formula, Unary
+from ..ltl.dag import check_size, dag_atoms, fold, has_op
 from ..ltl.grammar import Op
 from ..ltl.trace import evaluate
 
@@ -51,47 +52,79 @@ class MonitorState:
     time: float  # stamp of the last sample judged [s]
 
 
-def parse_formula(text: str) -> Formula:
+def parse_formula(text: str, max_nodes: int = MAX_NODES) -> Formula:
     """A formula in Spot syntax (``F(a & Fb)``, what plan_status carries) or our infix,
-    through the LTL core's Spot bridge (LTLSyntaxError / ValueError when it is neither)."""
-    return parse_spot(text)
+    through the LTL core's Spot bridge (LTLSyntaxError / ValueError when it is neither;
+    FormulaTooLargeError past ``max_nodes`` nodes, the planner's ``max_formula_nodes``)."""
+    f = parse_spot(text, max_nodes=max_nodes)
+    check_size(f, max_nodes)  # also when our own parser read it
+    return f
+
+
+_DUAL = {Op.FINALLY: Op.GLOBALLY, Op.GLOBALLY: Op.FINALLY, Op.NEXT: Op.NEXT}
 
 
 def nnf(f: Formula, negate: bool = False) -> Formula:
-    """Negation normal form over ∧, ∨, X, F, G, U; ``¬(a U b)`` becomes ``G ¬b ∨ (¬b U (¬a ∧ ¬b))``."""
+    """Negation normal form over ∧, ∨, X, F, G, U; ``¬(a U b)`` becomes ``G ¬b ∨ (¬b U (¬a ∧ ¬b))``.
+
+    The result shares ``¬b`` three times per negated ``U``: it is built once per (node,
+    polarity), memoised on node identity (:mod:`nl2ltl_ros.ltl.dag`), so it has at most a few
+    distinct nodes per node of ``f`` although written out as a tree it can be exponential."""
+    memo: dict[tuple[int, bool], Formula] = {}
+    keep: list[Formula] = []  # the memo's nodes stay alive, so no id is reused
+
+    def go(g: Formula, neg: bool) -> Formula:
+        key = (id(g), neg)
+        hit = memo.get(key)
+        if hit is None:
+            hit = memo[key] = _nnf_node(g, neg, go)
+            keep.append(g)
+        return hit
+
+    return go(f, negate)
+
+
+def _nnf_node(f: Formula, negate: bool, go) -> Formula:
     if isinstance(f, Constant):
         return Constant(f.value != negate)
     if isinstance(f, Atom):
         return Unary(Op.NOT, f) if negate else f
     if isinstance(f, Unary):
         if f.op is Op.NOT:
-            return nnf(f.operand, not negate)
-        dual = {Op.FINALLY: Op.GLOBALLY, Op.GLOBALLY: Op.FINALLY, Op.NEXT: Op.NEXT}
-        return Unary(dual[f.op] if negate else f.op, nnf(f.operand, negate))
+            return go(f.operand, not negate)
+        return Unary(_DUAL[f.op] if negate else f.op, go(f.operand, negate))
     if isinstance(f, Binary):
-        if f.op is Op.IMPLIES:
-            return nnf(Binary(Op.OR, Unary(Op.NOT, f.left), f.right), negate)
+        if f.op is Op.IMPLIES:  # a → b = ¬a ∨ b
+            if negate:
+                return Binary(Op.AND, go(f.left, False), go(f.right, True))
+            return Binary(Op.OR, go(f.left, True), go(f.right, False))
         if f.op in (Op.AND, Op.OR):
             op = {Op.AND: Op.OR, Op.OR: Op.AND}[f.op] if negate else f.op
-            return Binary(op, nnf(f.left, negate), nnf(f.right, negate))
+            return Binary(op, go(f.left, negate), go(f.right, negate))
         if f.op is Op.UNTIL:
             if not negate:
-                return Binary(Op.UNTIL, nnf(f.left), nnf(f.right))
-            na, nb = nnf(f.left, True), nnf(f.right, True)  # ¬(a U b) = (¬a) R (¬b), as G and U
+                return Binary(Op.UNTIL, go(f.left, False), go(f.right, False))
+            na, nb = go(f.left, True), go(f.right, True)  # ¬(a U b) = (¬a) R (¬b), as G and U
             return Binary(Op.OR, Unary(Op.GLOBALLY, nb), Binary(Op.UNTIL, nb, Binary(Op.AND, na, nb)))
     raise TypeError(f"not a formula: {f!r}")
 
 
 def _at_end(f: Formula, optimistic: bool) -> Formula:
-    """Every literal of NNF ``f`` forced true (optimistic) or false (pessimistic) in the ``end`` state."""
+    """Every literal of NNF ``f`` forced true (optimistic) or false (pessimistic) in the ``end`` state
+    (once per distinct node of ``f``, so shared subformulas stay shared)."""
     end = Atom(END)
-    if isinstance(f, Atom) or (isinstance(f, Unary) and f.op is Op.NOT):
-        return Binary(Op.OR, f, end) if optimistic else Binary(Op.AND, f, Unary(Op.NOT, end))
-    if isinstance(f, Unary):
-        return Unary(f.op, _at_end(f.operand, optimistic))
-    if isinstance(f, Binary):
-        return Binary(f.op, _at_end(f.left, optimistic), _at_end(f.right, optimistic))
-    return f
+    not_end = Unary(Op.NOT, end)
+
+    def node(g: Formula, kids: tuple) -> Formula:
+        if isinstance(g, Atom) or (isinstance(g, Unary) and g.op is Op.NOT):
+            return Binary(Op.OR, g, end) if optimistic else Binary(Op.AND, g, not_end)
+        if isinstance(g, Unary):
+            return Unary(g.op, kids[0])
+        if isinstance(g, Binary):
+            return Binary(g.op, kids[0], kids[1])
+        return g
+
+    return fold(f, node)
 
 
 def hermite(p0, v0, p1, v1, dt: float, n: int) -> np.ndarray:
@@ -104,16 +137,19 @@ def hermite(p0, v0, p1, v1, dt: float, n: int) -> np.ndarray:
 class TraceMonitor:
     """``TraceMonitor(formula, world, start_time=t0, end_time=t1)``; ``add(t, state)`` per sample."""
 
-    def __init__(self, formula: Formula, world, *, start_time: float, end_time: float, substeps: int = 10) -> None:
-        unknown = sorted(atoms(formula) - set(world.regions))
+    def __init__(self, formula: Formula, world, *, start_time: float, end_time: float, substeps: int = 10,
+                 max_nodes: int = MAX_NODES) -> None:
+        check_size(formula, max_nodes)  # FormulaTooLargeError, as the planner's max_formula_nodes
+        names = dag_atoms(formula)
+        unknown = sorted(names - set(world.regions))
         if unknown:
             raise ValueError(f"unknown atomic proposition(s) {', '.join(unknown)}")
-        if END in atoms(formula):
+        if END in names:
             raise ValueError(f"{END} is reserved")
         self.formula, self.world = formula, world
         self.start_time, self.end_time = float(start_time), float(end_time)
         self.substeps = max(int(substeps), 1)
-        self.stutter_free = not any(isinstance(g, Unary) and g.op is Op.NEXT for g in subformulas(formula))
+        self.stutter_free = not has_op(formula, Op.NEXT)
         n = nnf(formula)
         self._optimistic, self._pessimistic = _at_end(n, True), _at_end(n, False)
         self.trace: list[frozenset] = []

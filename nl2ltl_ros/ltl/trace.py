@@ -13,7 +13,8 @@ Temporal operators are computed as fixpoints over positions:
 ``F φ = μv. φ ∨ X v``, ``G φ = νv. φ ∧ X v``, ``φ U ψ = μv. ψ ∨ (φ ∧ X v)``.
 On a lasso the fixpoints are found by backward sweeps until nothing changes
 (two sweeps suffice; the loop is bounded by ``n + 1`` anyway).  Cost is
-``O(|φ| · n)``.  This module is deliberately independent of Spot and of the
+``O(|φ| · n)`` with ``|φ|`` the number of *distinct* nodes: a subformula shared several
+times (as negation normal form shares them) is evaluated once.  This module is deliberately independent of Spot and of the
 planner's encoding so it can check both.
 """
 
@@ -22,6 +23,7 @@ from __future__ import annotations
 from typing import Collection, Optional, Sequence
 
 from .ast import Atom, Binary, Constant, Formula, Unary
+from .dag import dag_nodes
 from .grammar import Op
 
 Trace = Sequence[Collection[str]]
@@ -47,13 +49,23 @@ def evaluate_positions(
 
 
 def _eval(f: Formula, sets: list[frozenset], succ: list[Optional[int]]) -> list[bool]:
+    """Truth at every position of every distinct node of ``f``, children first: each shared
+    subformula is evaluated once (memo by node identity, :mod:`.dag`), so the cost is
+    ``O(DAG size · n)`` even where a tree walk would be exponential."""
+    val: dict[int, list[bool]] = {}
+    for g in dag_nodes(f):
+        val[id(g)] = _node(g, val, sets, succ)
+    return val[id(f)]
+
+
+def _node(f: Formula, val: dict, sets: list[frozenset], succ: list[Optional[int]]) -> list[bool]:
     n = len(sets)
     if isinstance(f, Atom):
         return [f.name in s for s in sets]
     if isinstance(f, Constant):
         return [f.value] * n
     if isinstance(f, Unary):
-        a = _eval(f.operand, sets, succ)
+        a = val[id(f.operand)]
         if f.op is Op.NOT:
             return [not x for x in a]
         if f.op is Op.NEXT:
@@ -63,8 +75,8 @@ def _eval(f: Formula, sets: list[frozenset], succ: list[Optional[int]]) -> list[
         if f.op is Op.GLOBALLY:
             return _fixpoint(lambda i, nxt: a[i] and nxt, succ, least=False)
     if isinstance(f, Binary):
-        a = _eval(f.left, sets, succ)
-        b = _eval(f.right, sets, succ)
+        a = val[id(f.left)]
+        b = val[id(f.right)]
         if f.op is Op.AND:
             return [x and y for x, y in zip(a, b)]
         if f.op is Op.OR:

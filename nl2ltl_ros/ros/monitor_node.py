@@ -81,10 +81,10 @@ class MonitorNode(FlightNode):
         if self._active is not None and st.get("id") == self._active["id"]:
             return  # a resent answer
         try:
-            formula = parse_formula(st["ltl"])
+            formula = parse_formula(st["ltl"], self.settings.max_formula_nodes)
             t0 = float(st["path_stamp"])
             mon = TraceMonitor(formula, self.world, start_time=t0, end_time=t0 + int(st["horizon"]) * float(st["dt"]),
-                               substeps=self.settings.substeps)
+                               substeps=self.settings.substeps, max_nodes=self.settings.max_formula_nodes)
         except Exception as e:  # noqa: BLE001 - a formula we cannot judge must not stop the node
             self.get_logger().error(f"{st.get('id')}: cannot monitor {st.get('ltl')!r}: {e}")
             return

@@ -114,3 +114,54 @@ def test_nnf_is_equivalent_and_early_verdicts_are_sound(text):
                         truth = evaluate(f, list(prefix) + list(cont), n + loop)
                         assert not sat or truth, (text, prefix, cont, loop)
                         assert not vio or not truth, (text, prefix, cont, loop)
+
+
+def _nested_negated_until(depth: int, names=("landmark_1", "red_room", "blue_room")) -> str:
+    """``!(a U !(b U !(c U … z)))`` in Spot syntax, ``3·depth + 1`` nodes."""
+    text = "green_room"
+    for k in range(depth):
+        text = f"!({names[k % len(names)]} U {text})"
+    return text
+
+
+def test_nested_negated_until_is_judged_in_linear_work(monkeypatch):
+    """The issue-25 formula: NNF shares ``¬b`` three times per negated U, so written out as a tree it
+    has ~3^26 nodes; the monitor builds and evaluates each distinct node once."""
+    from nl2ltl_ros.ltl import trace as trace_mod
+    from nl2ltl_ros.ltl.dag import dag_size, tree_size
+
+    f = parse_formula(_nested_negated_until(26))
+    assert tree_size(f) == 79
+    mon = TraceMonitor(f, WORLD, start_time=0.0, end_time=1.0)
+    assert tree_size(mon._optimistic) > 10 ** 7  # what a tree walk would have to visit (53 s to build)
+    assert dag_size(mon._optimistic) <= 20 * 79 and dag_size(mon._pessimistic) <= 20 * 79
+    calls = []
+    real = trace_mod._node
+    monkeypatch.setattr(trace_mod, "_node", lambda g, *a: calls.append(g) or real(g, *a))
+    for k, p in enumerate([HALL, LM1, RED, BLUE, HALL]):
+        mon.add(0.25 * k, [*p, *[0] * 9])
+    assert mon.state.final
+    assert len(calls) <= 5 * 2 * 20 * 79  # two NNF copies per sample at most, each node once
+    exact = evaluate(f, mon.trace, loop_start=len(mon.trace) - 1)
+    assert (mon.state.verdict is Verdict.SATISFIED) == exact
+
+
+def test_nested_negated_until_agrees_with_the_formula_on_short_words():
+    f = parse_formula(_nested_negated_until(4, ("a", "b")).replace("green_room", "a"))
+    n = nnf(f)
+    letters = [frozenset(s) for s in ([], ["a"], ["b"], ["a", "b"])]
+    for size in (1, 2, 3):
+        for word in itertools.product(letters, repeat=size):
+            for loop in range(size):
+                assert evaluate(n, list(word), loop) == evaluate(f, list(word), loop)
+
+
+def test_monitor_applies_the_planners_node_bound():
+    from nl2ltl_ros.ltl import FormulaTooLargeError
+
+    text = _nested_negated_until(30)  # 91 nodes
+    with pytest.raises(FormulaTooLargeError):
+        parse_formula(text, max_nodes=90)
+    with pytest.raises(FormulaTooLargeError):
+        TraceMonitor(parse_formula(text), WORLD, start_time=0.0, end_time=1.0, max_nodes=90)
+    TraceMonitor(parse_formula(text, max_nodes=91), WORLD, start_time=0.0, end_time=1.0, max_nodes=91)
