@@ -61,6 +61,20 @@ class Command:
         return self.text if self.start is None else f"{self.text}\x00start={list(self.start)}"
 
 
+def _start(payload: dict, ident: str, text: str) -> Optional[tuple]:
+    """The request's ``start``, checked as numbers (finite, of sane size: 1e400 reads as inf, a
+    401-digit integer would overflow ``float()``) by the one start validator, with the id."""
+    if "start" not in payload:
+        return None
+    from ..flight.start import start_numbers_problem
+
+    start = tuple(payload["start"])
+    problem = start_numbers_problem(list(start))
+    if problem and "numbers: give" not in problem:  # a wrong length is the planner's answer, with the map
+        raise PayloadError(f"invalid start: {problem}", ident, text)
+    return start
+
+
 def parse_command(data: str, *, max_chars: int = 2000) -> Command:
     """Plain text, or JSON ``{"id", "command"[, "start"]}`` (text starting with ``{``, after a BOM)."""
     stripped = strip_bom(data)
@@ -71,9 +85,7 @@ def parse_command(data: str, *, max_chars: int = 2000) -> Command:
         payload = load_json(stripped, "command")
         validate(payload, "command")
         ident, text = payload["id"], payload["command"].strip()
-        start = tuple(payload["start"]) if "start" in payload else None
-        if start is not None and not all(math.isfinite(v) for v in start):  # 1e400 reads as inf
-            raise PayloadError("start holds NaN or infinite values", ident, payload["command"])
+        start = _start(payload, ident, payload["command"])
     else:
         if _SURROGATE.search(stripped):
             raise PayloadError("command holds a lone UTF-16 surrogate (half a character): not valid Unicode",
@@ -178,7 +190,7 @@ def parse_ltl(data: str, *, max_chars: int = 5000) -> LtlRequest:
         return LtlRequest(new_id("ltl"), stripped)
     payload = load_json(stripped, "translation")
     validate(payload, "translation")
-    start = tuple(payload["start"]) if "start" in payload else None
+    start = _start(payload, payload["id"], payload["ltl"])
     return LtlRequest(payload["id"], payload["ltl"], payload["command"], payload["status"], payload["error"],
                       payload["confidence"], start)
 

@@ -140,9 +140,10 @@ def declare_config(node, cls: type, specs: Optional[Mapping[str, ParamSpec]] = N
         raise ConfigError(str(e).splitlines()[0]) from None
 
 
-def watch_config(node, cls: type, *args) -> None:
+def watch_config(node, cls: type, *args, check: Optional[Callable[[Any], str]] = None) -> None:
     """``watch_config(node, cls, [specs,] get, apply)``: accept run-time ``set_parameters``
-    for ``cls`` fields when the new config is valid; refuse with the one-line reason."""
+    for ``cls`` fields when the new config is valid; refuse with the one-line reason.
+    ``check(new_config)``: the node's own checks (e.g. the start against its world), a reason or ``""``."""
     specs, (get, apply) = (args[0], args[1:]) if len(args) == 3 else (None, args)
     metas = {f.name: _meta_of(f, specs) for f in dataclasses.fields(cls)}
 
@@ -161,8 +162,11 @@ def watch_config(node, cls: type, *args) -> None:
             new = dataclasses.replace(get(), **changes)
             if hasattr(new, "validate"):
                 new.validate()
+            problem = check(new) if check is not None else ""
         except (TypeError, ValueError) as e:
             return SetParametersResult(successful=False, reason=str(e).splitlines()[0])
+        if problem:
+            return SetParametersResult(successful=False, reason=problem)
         apply(new)
         return SetParametersResult(successful=True)
 

@@ -80,6 +80,14 @@ class PlannerNodeConfig:
             raise ValueError(rerun_problem(self.rerun))
 
 
+def _configured_start_problem(config, world) -> str:
+    """Why the ``start`` parameter cannot start a plan (empty when it can, or is empty: the world's)."""
+    from ..flight.start import start_problem
+
+    start = list(getattr(config, "start", None) or [])
+    return start_problem(start, world, config, what="start parameter") if start else ""
+
+
 @dataclass(frozen=True)
 class PlanJob:
     req: m.LtlRequest
@@ -101,8 +109,14 @@ class PlannerNode(QueuedWorkerNode):
             from ..planning import Planner, PlannerConfig
 
             planner = Planner(declare_config(self, PlannerConfig))
+            problem = _configured_start_problem(planner.config, planner.world)
+            if problem:
+                from .params import ConfigError
+
+                raise ConfigError(problem)
             watch_config(self, PlannerConfig, lambda: self.planner.config,
-                         lambda c: setattr(self.planner, "config", c))  # used from the next plan on
+                         lambda c: setattr(self.planner, "config", c),  # used from the next plan on
+                         check=lambda c: _configured_start_problem(c, self.world))
         self.planner = planner
         self.world = planner.world
         self._path_pub = self.create_publisher(Path, "plan", latched_qos())
@@ -161,7 +175,8 @@ class PlannerNode(QueuedWorkerNode):
         """Why the start sent with the request cannot be used (empty if none was sent or it can)."""
         from ..flight.start import requested_start_problem
 
-        return "" if req.start is None else requested_start_problem(req.start, self.world)
+        limits = getattr(self.planner, "config", None)
+        return "" if req.start is None else requested_start_problem(req.start, self.world, limits)
 
     @staticmethod
     def _why_not(req: m.LtlRequest) -> str:
@@ -201,7 +216,7 @@ class PlannerNode(QueuedWorkerNode):
         config = getattr(self.planner, "config", None)
         return choose_start(odom=self.odom.latest, now=self.odom.now(), timeout=self.settings.odom_timeout,
                             world=self.world, configured=getattr(config, "start", None) or (),
-                            requested=requested)
+                            requested=requested, limits=config)
 
     def destroy_node(self) -> None:
         if getattr(self, "live", None) is not None:

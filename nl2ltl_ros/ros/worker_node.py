@@ -37,6 +37,21 @@ from .qos import command_qos, latched_qos
 from .replay import ReplayMemory, SampleDedupe
 
 
+def _request_id(text: str) -> str:
+    """The id of the request ``text`` where it can be read (a JSON object's top-level ``"id"``),
+    else a fresh one: an answer to a request this node failed on still goes out under its id."""
+    try:
+        ident = m.load_json(m.strip_bom(text), "request").get("id") if m.strip_bom(text).startswith("{") else None
+    except Exception:  # noqa: BLE001 - unreadable whole: look for the key alone
+        ident = None
+    if not m.readable_id(ident):
+        try:
+            ident = m._id_from_text(text)
+        except Exception:  # noqa: BLE001
+            ident = None
+    return ident if m.readable_id(ident) else m.new_id()
+
+
 class QueuedWorkerNode(Node):
     def __init__(self, node_name: str, *, namespace: Optional[str] = None, context=None,
                  parameter_overrides=None, cli_args=None) -> None:
@@ -95,15 +110,17 @@ class QueuedWorkerNode(Node):
             if latched_too and not dedupe.first(info):
                 return
             self.counts["received"] += 1
+            text = ""
             try:
                 try:
-                    self.on_text(m.decode_string_cdr(raw))
+                    text = m.decode_string_cdr(raw)
+                    self.on_text(text)
                 except m.PayloadError as e:
                     self.reject(e.id, e.text, e.reason)
-            except Exception as e:  # noqa: BLE001 - RecursionError, a bug: still answer
+            except Exception as e:  # noqa: BLE001 - RecursionError, a bug: still answer, under its id
                 self.counts["internal_errors"] += 1
                 self.log_error(f"unexpected error handling a message on {topic!r}: {e!r}")
-                self.reject(m.new_id(), "", f"internal error: {type(e).__name__}: {m.safe_log(e, 200)}")
+                self.reject(_request_id(text), "", f"internal error: {type(e).__name__}: {m.safe_log(e, 200)}")
 
         self.add_input(String, topic, on_raw, command_qos(), raw=True, with_info=True)
         if latched_too:

@@ -163,3 +163,21 @@ def test_domain_must_match_the_model(ctx):
 
     with pytest.raises(ConfigError, match="trained for 'drone'"):
         TranslatorNode(FakeTranslator(), context=ctx, parameter_overrides=[Parameter("domain", value="cleanup")])
+
+
+def test_start_parameter_outside_the_map_or_the_limits_is_refused(ctx):
+    """The configured start goes through the start validator: at start-up (exit 2) and at run time
+    (refused, so later config-start plans do not all fail)."""
+    with pytest.raises(ConfigError, match=r"start parameter position .* outside the map bounds .*x = 50 is above"):
+        PlannerNode(context=ctx, parameter_overrides=[Parameter("start", value=[50.0, 4.0, 1.0])])
+    node = PlannerNode(context=ctx)
+    try:
+        res = node.set_parameters([Parameter("start", value=[6.0, 4.0, -3.0])])[0]
+        assert not res.successful and "z = -3 is below the map's min z 0" in res.reason, res.reason
+        over = [6.0, 4.0, 1.0] + [0.0] * 8 + [9.0]
+        res = node.set_parameters([Parameter("start", value=over)])[0]
+        assert not res.successful and "outside the limits: yaw rate 9 rad/s exceeds max_attitude_rate 2" in res.reason
+        res = node.set_parameters([Parameter("max_attitude_rate", value=1.0), Parameter("start", value=[6.0, 4.0, 1.0])])[0]
+        assert res.successful and node.planner.config.start == [6.0, 4.0, 1.0]
+    finally:
+        node.destroy_node()

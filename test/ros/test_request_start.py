@@ -143,3 +143,32 @@ def test_send_start_flag_plans_from_there(nodes_with_odom):
     assert out.returncode == 1 and "outside the map bounds" in out.stdout
     out = subprocess.run(cli + ["--start", "6,four,1"], capture_output=True, text=True, timeout=120)
     assert out.returncode == 2 and "not comma-separated numbers" in out.stderr
+
+
+def test_a_start_over_the_limits_or_huge_is_answered_under_its_id(session_factory):
+    """A start attitude rate over its limit is "start state outside the limits", not "infeasible"; a
+    401-digit integer (OverflowError in float()) is refused as a number, under the request's id."""
+    from fakes import FakePlanner
+
+    from nl2ltl_ros.planning import PlannerConfig
+
+    planner = FakePlanner()
+    planner.config = PlannerConfig()  # the limits the node checks a start against
+    s = session_factory(planner=planner)
+    st = _publish_ltl(s, "rate-1", [6.0, 4.0, 1.0, 0, 0, 0, 0, 0, 0, 0, 3.5, 0])
+    assert st["id"] == "rate-1" and st["status"] == "error"
+    assert st["reason"] == "invalid start: start state outside the limits: pitch rate 3.5 rad/s exceeds max_attitude_rate 2"
+    big = "1" + "0" * 400
+    s.client.send_raw(f'{{"id": "huge-1", "command": "visit the blue room", "start": [6, {big}, 1]}}')
+    a = s.client.wait("huge-1", WAIT_S, plan=False)
+    assert a.translation["status"] == "error" and "start[1] = a number over 1e308 is too large" in a.translation["error"]
+    from std_msgs.msg import String
+
+    from nl2ltl_ros.ros.qos import latched_qos
+
+    text = json.dumps(translation_payload("huge-2", "F(blue_room)", start=[6, 4, 1])).replace("[6, 4, 1]", f"[6, 4, {big}]")
+    s.client.create_publisher(String, "ltl", latched_qos()).publish(String(data=text))
+    a = s.client.wait("huge-2", WAIT_S)
+    assert a.status is not None and a.status["id"] == "huge-2" and a.status["status"] == "error"
+    assert "start[2] = a number over 1e308" in a.status["reason"]
+    assert planner.calls == 0
