@@ -61,6 +61,8 @@ class MonitorConfig:
         "Interpolated positions judged per odom interval (a region crossed between samples counts)", 1, 1000))
     history: float = field(default=30.0, metadata=meta(
         "Seconds of odom kept, for a plan whose status arrives after its flight began", 1.0, 3600.0))
+    history_samples: int = field(default=20_000, metadata=meta(
+        "Most odom samples kept (the history is bounded by count as well as by time)", 10, 1_000_000))
     max_formula_nodes: int = field(default=500, metadata=meta(
         "Formulas with more nodes after rewriting are not monitored (as the planner's max_formula_nodes)", 1, 5000))
     rerun: str = field(default="off", metadata=meta(RERUN_HELP, read_only=True))

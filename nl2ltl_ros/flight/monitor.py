@@ -41,6 +41,7 @@ class Verdict(str, enum.Enum):
     SATISFIED = "satisfied"
     VIOLATED = "violated"
     PENDING = "pending"
+    PREEMPTED = "preempted"  # final: another plan became active before this one was decided
 
 
 @dataclass(frozen=True)
@@ -160,6 +161,11 @@ class TraceMonitor:
     @property
     def state(self) -> MonitorState:
         return self._state
+
+    def preempt(self, reason: str) -> None:
+        """End an undecided plan: final ``preempted`` (another plan is flown now)."""
+        if not self._state.final:
+            self._state = MonitorState(Verdict.PREEMPTED, True, reason, self.samples, self._state.time)
 
     def add(self, t: float, state) -> bool:
         """Judge one sample (12D state, or a position) at stamp ``t``; True when the verdict changed."""

@@ -5,8 +5,11 @@ Subscribes ``plan_status`` (the planner's answers) and ``odom``.  Each planned a
 valuations of the odometry positions from the plan's first stamp on
 (:class:`nl2ltl_ros.flight.TraceMonitor`), and ``monitor`` (std_msgs/String, latched, JSON per
 ``msg_schemas/monitor.schema.json``) carries ``pending`` first, then every change of verdict,
-ending with a final ``satisfied`` or ``violated``.  Odometry of the last ``history`` seconds is
-kept, so a status that arrives after its flight began is judged from the start.
+ending with a final ``satisfied`` or ``violated`` (``preempted`` when another plan became active
+first).  Each id gets one final verdict: a replayed status (same id and Path) re-sends it and is
+never judged again.  Odometry of the last ``history`` seconds (at most ``history_samples``
+samples) is kept, so a status that arrives after its flight began is judged from the start;
+odometry stamped 0 or in the future is ignored, never trusted.
 Parameters: :class:`nl2ltl_ros.flight.MonitorConfig`.
 
 :class:`MonitorWatcher` (for tests, the demo and ``bringup --sim``) collects verdicts by id;
@@ -29,6 +32,7 @@ from rclpy.node import Node
 from std_msgs.msg import String
 
 from ..flight import MonitorConfig, TraceMonitor, parse_formula
+from ..flight.start import MAX_CLOCK_SKEW_S
 from . import messages as m
 from .flight_node import FlightNode
 from .odom import OdomError, odom_reader_qos, odometry_to_state
@@ -37,6 +41,8 @@ from .sim_node import SimNode
 from .spin import run_node
 
 PLANNED = ("optimal", "feasible")
+FINALS_KEPT = 1000  # final verdicts remembered by id, re-sent for a replayed plan status
+PUBLISHED_KEPT = 1000  # MonitorNode.published: the latest payloads (for tests and tools)
 
 
 def monitor_payload(active: dict, mon: TraceMonitor) -> dict:
@@ -55,10 +61,12 @@ class MonitorNode(FlightNode):
     def __init__(self, *, node_name: str = "monitor_node", **node_args) -> None:
         super().__init__(node_name, **node_args)
         self.settings: MonitorConfig
-        self._history: collections.deque = collections.deque()  # (stamp, state)
+        # (stamp, state), bounded by count as well as by time (a flood at any rate stays bounded)
+        self._history: collections.deque = collections.deque(maxlen=self.settings.history_samples)
         self._active: Optional[dict] = None
         self._monitor: Optional[TraceMonitor] = None
-        self.published: list[dict] = []
+        self._finals: collections.OrderedDict = collections.OrderedDict()  # id -> its one final payload
+        self.published: collections.deque = collections.deque(maxlen=PUBLISHED_KEPT)  # the latest payloads
         group = MutuallyExclusiveCallbackGroup()  # one at a time: no locks around the trace
         self._pub = self.create_publisher(String, "monitor", latched_qos())
         self.create_subscription(String, "plan_status", self._on_status, result_reader_qos(), callback_group=group)
@@ -78,8 +86,12 @@ class MonitorNode(FlightNode):
             return
         if not isinstance(st, dict) or st.get("status") not in PLANNED or st.get("path_stamp") is None:
             return  # nothing new is flown; the active plan stays active
-        if self._active is not None and st.get("id") == self._active["id"]:
-            return  # a resent answer
+        if self._active is not None and st.get("id") == self._active["id"] and self._monitor is not None:
+            return  # a resent answer of the plan being judged
+        final = self._finals.get(st.get("id"))
+        if final is not None and final["plan_start"] == _number(st.get("path_stamp")):
+            self._send(final)  # a replayed status: its one final verdict again, never judged anew
+            return
         try:
             formula = parse_formula(st["ltl"], self.settings.max_formula_nodes)
             t0 = float(st["path_stamp"])
@@ -88,6 +100,9 @@ class MonitorNode(FlightNode):
         except Exception as e:  # noqa: BLE001 - a formula we cannot judge must not stop the node
             self.get_logger().error(f"{st.get('id')}: cannot monitor {st.get('ltl')!r}: {e}")
             return
+        if self._monitor is not None and self._active is not None:  # undecided: it gets its final answer now
+            self._monitor.preempt(f"preempted by plan {st.get('id')} before a verdict")
+            self._publish()
         self._active, self._monitor = st, mon
         for stamp, state in list(self._history):
             mon.add(stamp, state)
@@ -101,30 +116,51 @@ class MonitorNode(FlightNode):
             return
         if not np.all(np.isfinite(state)):
             return
+        now = self.get_clock().now().nanoseconds * 1e-9
+        if not stamp > 0 or stamp > now + MAX_CLOCK_SKEW_S:  # never trusted: it would never leave the history
+            self.get_logger().warning(f"ignoring odom stamped {stamp:.3f} (now {now:.3f}): unstamped or in the "
+                                      "future", throttle_duration_sec=5.0)
+            return
         self._history.append((stamp, state))
-        while self._history and self._history[0][0] < stamp - self.settings.history:
+        while self._history and self._history[0][0] < now - self.settings.history:
             self._history.popleft()
         if self._monitor is not None and self._monitor.add(stamp, state):
             self._publish()
 
     def _publish(self) -> None:
         payload = monitor_payload(self._active, self._monitor)
-        try:
-            data = m.dump(payload, "monitor")
-        except m.PayloadError as e:
-            self.get_logger().error(f"invalid monitor payload: {e.reason}")
+        if not self._send(payload):
             return
-        self._pub.publish(String(data=data))
-        self.published.append(payload)
-        if self.live is not None:
-            self.live.log_monitor(payload)
         if payload["final"]:
+            self._finals.pop(payload["id"], None)
+            self._finals[payload["id"]] = payload
+            while len(self._finals) > FINALS_KEPT:
+                self._finals.popitem(last=False)
             text = f"{payload['id']}: {payload['verdict']}: {payload['reason']}"
             if payload["verdict"] == "satisfied":  # one call site per severity (rclpy requires it)
                 self.get_logger().info(text)
             else:
                 self.get_logger().warning(text)
             self._monitor = None  # judged; keep the verdict, stop watching
+
+    def _send(self, payload: dict) -> bool:
+        try:
+            data = m.dump(payload, "monitor")
+        except m.PayloadError as e:
+            self.get_logger().error(f"invalid monitor payload: {e.reason}")
+            return False
+        self._pub.publish(String(data=data))
+        self.published.append(payload)
+        if self.live is not None:
+            self.live.log_monitor(payload)
+        return True
+
+
+def _number(v) -> Optional[float]:
+    try:
+        return float(v)
+    except (TypeError, ValueError, OverflowError):
+        return None
 
 
 class MonitorWatcher(Node):
