@@ -56,9 +56,10 @@ class Command:
     start: Optional[tuple] = None  # the plan's start sent with the command, checked by the planner
 
     @property
-    def replay_key(self) -> str:
-        """What a resend must repeat to be the same request: the text, and the start when given."""
-        return self.text if self.start is None else f"{self.text}\x00start={list(self.start)}"
+    def replay_key(self) -> tuple:
+        """What a resend must repeat to be the same request: the text, and the start when given.
+        A tuple, not a joined string: no text (a NUL, ``start=``) can collide with another request's key."""
+        return (self.text, self.start)
 
 
 def _start(payload: dict, ident: str, text: str) -> Optional[tuple]:
@@ -174,8 +175,9 @@ class LtlRequest:
     start: Optional[tuple] = None  # from the command; the planner checks it (flight.start)
 
     @property
-    def replay_key(self) -> str:
-        return self.ltl if self.start is None else f"{self.ltl}\x00start={list(self.start)}"
+    def replay_key(self) -> tuple:
+        """The formula and the start (a tuple: see :attr:`Command.replay_key`)."""
+        return (self.ltl, self.start)
 
 
 def parse_ltl(data: str, *, max_chars: int = 5000) -> LtlRequest:

@@ -14,7 +14,7 @@ from __future__ import annotations
 import collections
 import threading
 import time
-from typing import Any, Callable, Optional
+from typing import Any, Callable, Hashable, Optional
 
 REPLAY_WINDOW_S = 600.0
 REPLAY_ENTRIES = 1000
@@ -26,11 +26,11 @@ class ReplayMemory:
     def __init__(self, window_s: float = REPLAY_WINDOW_S, max_entries: int = REPLAY_ENTRIES,
                  clock: Callable[[], float] = time.monotonic) -> None:
         self.window_s, self.max_entries, self._clock = window_s, max_entries, clock
-        self._pending: dict[str, str] = {}
+        self._pending: dict[str, Hashable] = {}  # id -> the request's key (text, or a tuple of its parts)
         self._answered: collections.OrderedDict = collections.OrderedDict()  # id -> (text, answer, t)
         self._lock = threading.Lock()
 
-    def claim(self, ident: str, text: str) -> tuple[str, Optional[Any]]:
+    def claim(self, ident: str, text: Hashable) -> tuple[str, Optional[Any]]:
         """``(NEW, None)`` (now pending: call :meth:`finish`), ``(PENDING, None)``,
         ``(REPLAY, answer)`` or ``(CONFLICT, None)``."""
         with self._lock:
@@ -48,7 +48,7 @@ class ReplayMemory:
             self._expire()
             return ident in self._pending or ident in self._answered
 
-    def finish(self, ident: str, text: str, answer: Optional[Any]) -> None:
+    def finish(self, ident: str, text: Hashable, answer: Optional[Any]) -> None:
         """Store ``answer`` for replay; ``None`` forgets the request (a retry redoes it)."""
         with self._lock:
             if self._pending.get(ident) == text:

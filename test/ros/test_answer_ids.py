@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import pytest
 
 from nl2ltl_ros.ros.worker_node import _request_id
@@ -21,3 +23,24 @@ def test_an_internal_error_is_answered_under_the_requests_id(text, ident):
 @pytest.mark.parametrize("text", ["plain text", "", '{"id": 5}', '{"nested": {"id": "inner"}}'])
 def test_without_a_readable_id_a_fresh_one(text):
     assert _request_id(text).startswith("cmd-")
+
+
+def test_a_nul_in_the_text_cannot_collide_with_another_requests_replay_key():
+    """The key was text + "\\x00start=[...]": the same id with that very text and no start replayed the
+    other request's answer instead of "id reused"."""
+    from nl2ltl_ros.ros import messages as m
+    from nl2ltl_ros.ros.replay import CONFLICT, NEW, REPLAY, ReplayMemory
+
+    with_start = m.parse_command('{"id": "k", "command": "visit the blue room", "start": [1.0, 2.0, 3.0]}')
+    forged = m.parse_command('{"id": "k", "command": "visit the blue room\\u0000start=[1.0, 2.0, 3.0]"}')
+    assert "\x00" in forged.text and forged.replay_key != with_start.replay_key
+    memory = ReplayMemory()
+    assert memory.claim("k", with_start.replay_key) == (NEW, None)
+    memory.finish("k", with_start.replay_key, {"answer": 1})
+    assert memory.claim("k", forged.replay_key) == (CONFLICT, None)
+    assert memory.claim("k", with_start.replay_key) == (REPLAY, {"answer": 1})
+    base = {"id": "t", "command": "c", "status": "ok", "canonical": "", "confidence": 1.0, "candidates": [],
+            "model": "m", "latency_ms": 0.0, "error": None}
+    a = m.parse_ltl(json.dumps({**base, "ltl": "F(blue_room)", "start": [1.0, 2.0, 3.0]}))
+    b = m.parse_ltl(json.dumps({**base, "ltl": "F(blue_room)\x00start=[1.0, 2.0, 3.0]"}))
+    assert a.replay_key != b.replay_key
