@@ -25,10 +25,16 @@ def quaternion_from_rpy(roll: float, pitch: float, yaw: float) -> tuple[float, f
 
 
 def rpy_from_quaternion(x: float, y: float, z: float, w: float) -> tuple[float, float, float]:
-    """(roll, pitch, yaw) of a quaternion (normalised first; ValueError if it is zero)."""
-    n = math.sqrt(x * x + y * y + z * z + w * w)
-    if not n > 1e-9:
-        raise ValueError("the orientation quaternion is zero")
+    """(roll, pitch, yaw) of a quaternion (normalised first; ValueError if it is zero).
+
+    Divided by its largest component before the norm is taken, so no square overflows
+    (``(1e160, 0, 0, 0)`` is a 180° roll, not level) or underflows."""
+    big = max(abs(x), abs(y), abs(z), abs(w))
+    if not big > 1e-9 or not math.isfinite(big):
+        raise ValueError("the orientation quaternion is zero" if not big > 1e-9 else
+                         "the orientation quaternion is not finite")
+    x, y, z, w = x / big, y / big, z / big, w / big
+    n = math.sqrt(x * x + y * y + z * z + w * w)  # in [1, 2]
     x, y, z, w = x / n, y / n, z / n, w / n
     roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
     pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
