@@ -180,18 +180,32 @@ class LtlRequest:
         return (self.ltl, self.start)
 
 
+#: a translation's JSON envelope (command, candidates, escapes) may be this much longer than its formula
+ENVELOPE_FACTOR, ENVELOPE_EXTRA = 20, 100_000
+
+
 def parse_ltl(data: str, *, max_chars: int = 5000) -> LtlRequest:
+    """A translation (JSON) or a bare formula.  ``max_chars`` bounds the *formula*: the JSON around it
+    (the command, up to 100 candidates, ``\u001b`` escapes) is bounded only against floods, at
+    ``ENVELOPE_FACTOR · max_chars + ENVELOPE_EXTRA``, and every refusal carries the request's id."""
     stripped = strip_bom(data)
     if not stripped:
         raise PayloadError("empty formula")
-    if len(stripped) > max_chars:
-        raise PayloadError(f"formula message too long: {len(stripped)} characters (limit {max_chars})")
     if not stripped.startswith("{"):
+        if len(stripped) > max_chars:
+            raise PayloadError(f"formula too long: {len(stripped)} characters (limit {max_chars})")
         if _SURROGATE.search(stripped):
             raise PayloadError("formula holds a lone UTF-16 surrogate (half a character)", text=stripped)
         return LtlRequest(new_id("ltl"), stripped)
+    envelope = ENVELOPE_FACTOR * max_chars + ENVELOPE_EXTRA
+    if len(stripped) > envelope:  # refused before parsing
+        raise PayloadError(f"formula message too long: {len(stripped)} characters (limit {envelope} for the "
+                           f"translation, {max_chars} for its formula)", _id_from_text(stripped))
     payload = load_json(stripped, "translation")
     validate(payload, "translation")
+    if len(payload["ltl"]) > max_chars:
+        raise PayloadError(f"formula too long: {len(payload['ltl'])} characters (limit {max_chars})",
+                           payload["id"], payload["ltl"])
     start = _start(payload, payload["id"], payload["ltl"])
     return LtlRequest(payload["id"], payload["ltl"], payload["command"], payload["status"], payload["error"],
                       payload["confidence"], start)

@@ -62,7 +62,8 @@ class PlannerNodeConfig:
     queue_size: int = field(default=100, metadata=meta(
         "Formulas waiting for the MILP; beyond it new ones get an error", 1, 10_000))
     max_formula_chars: int = field(default=5000, metadata=meta(
-        "Longer ltl messages are answered with an error", 1, 1_000_000))
+        "Longer formulas are answered with an error, under their id (the formula is counted, not the JSON "
+        "translation around it)", 1, 1_000_000))
     max_formula_nodes: int = field(default=500, metadata=meta(
         "Formulas with more nodes after rewriting (<->, xor, W, M, R) are answered with an error", 1, 5000))
     odom_timeout: float = field(default=1.0, metadata=meta(
