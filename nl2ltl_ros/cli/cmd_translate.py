@@ -6,6 +6,7 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import Iterable, Iterator
 
 HELP = "translate a command (or a JSON Lines file of commands) to LTL with a trained model"
 
@@ -46,34 +47,76 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                                     "(train --lifted), which works for domains it was never trained on")
 
 
+#: rows translated (and written) at a time with --input: memory stays bounded by this, not the file
+STREAM_ROWS = 512
+
+
+def _rows(path: Path) -> Iterator[str]:
+    """The ``natural`` field of each row of a JSON Lines file, read lazily (ValueError naming the line)."""
+    with open(path, encoding="utf-8") as fh:
+        for n, line in enumerate(fh, 1):
+            if not line.strip():
+                continue
+            try:
+                row = json.loads(line)
+            except json.JSONDecodeError as e:
+                raise ValueError(f"{path}:{n}: not JSON: {e}") from None
+            if not isinstance(row, dict):
+                raise ValueError(f"{path}:{n}: each line must be a JSON object")
+            yield str(row.get("natural", ""))
+
+
+def _chunks(items: Iterable[str], size: int) -> Iterator[list[str]]:
+    chunk: list[str] = []
+    for item in items:
+        chunk.append(item)
+        if len(chunk) >= size:
+            yield chunk
+            chunk = []
+    if chunk:
+        yield chunk
+
+
 def run(args: argparse.Namespace) -> int:
     from ..translation import ModelLoadError, Translator
-    from ..translation.data import read_jsonl
 
     if (args.text is None) == (args.input is None):
         print("error: give either TEXT or --input F.jsonl", file=sys.stderr)
         return 2
     try:
         cfg = translator_config(args)
+        if args.input is not None and not args.input.is_file():
+            raise FileNotFoundError(f"no input file {args.input}")
         tr = Translator.load(args.model, cfg, args.domain)
-        texts = [args.text] if args.input is None else [str(r.get("natural", "")) for r in read_jsonl(args.input)]
     except ModelLoadError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1
     except (ValueError, OSError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
-    results = tr.translate_batch(texts)
     if args.input is None:
-        print(json.dumps(results[0].to_dict(), indent=2))
-        return 0 if results[0].formula is not None else 1
-    out = open(args.output, "w", encoding="utf-8") if args.output else sys.stdout
+        result = tr.translate_batch([args.text])[0]
+        print(json.dumps(result.to_dict(), indent=2))
+        return 0 if result.formula is not None else 1
+    # streamed: each chunk of rows is translated and written (and flushed) before the next is read
+    done = bad = 0
     try:
-        for r in results:
-            out.write(json.dumps(r.to_dict()) + "\n")
+        out = open(args.output, "w", encoding="utf-8") if args.output else sys.stdout
+    except OSError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    try:
+        for texts in _chunks(_rows(args.input), STREAM_ROWS):
+            for r in tr.translate_batch(texts):
+                out.write(json.dumps(r.to_dict()) + "\n")
+                done += 1
+                bad += r.formula is None
+            out.flush()
+    except (ValueError, OSError) as e:  # a bad row further down: what came before is written
+        print(f"error: {e} ({done} results written before it)", file=sys.stderr)
+        return 2
     finally:
         if args.output:
             out.close()
-    bad = sum(r.formula is None for r in results)
-    print(f"{len(results)} commands, {bad} errors", file=sys.stderr)
+    print(f"{done} commands, {bad} errors", file=sys.stderr)
     return 0
