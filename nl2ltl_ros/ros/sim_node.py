@@ -7,7 +7,8 @@ Publishes ``odom`` (nav_msgs/Odometry, frame ``map``, child ``base_link``, twist
 frame) at ``rate`` Hz, stamped with the node's clock, plus one at each knot's stamp as it
 passes (so the flown trace holds every instant the planner verified, e.g. a region's corner
 touched at one knot).  A Path it cannot follow (another frame,
-fewer than two poses, stamps not increasing) is logged and ignored; the drone keeps flying.
+fewer than two poses, stamps not increasing, over 10,000 knots or knots under 1 ms apart) is logged
+and ignored; the drone keeps flying.
 Parameters: :class:`nl2ltl_ros.flight.SimConfig` (rate, world, start, frame ids, rerun).
 """
 
@@ -26,6 +27,12 @@ from .convert import from_time
 from .flight_node import FlightNode
 from .odom import odom_qos, state_to_odometry
 from .spin import run_node
+
+
+#: a Path longer than this is refused unread (the planner's are at most 401 knots)
+MAX_PATH_KNOTS = 10_000
+#: knots closer than this are refused (the planner's dt is at least 10 ms; 100k knots 10 us apart blocked 5 s)
+MIN_KNOT_GAP_S = 1e-3
 
 
 def path_knots(path: Path) -> tuple[np.ndarray, np.ndarray]:
@@ -56,6 +63,13 @@ class SimNode(FlightNode):
     def __init__(self, *, node_name: str = "sim_node", **node_args) -> None:
         super().__init__(node_name, **node_args)
         self.settings: SimConfig
+        from ..flight.start import start_problem
+        from .params import ConfigError
+
+        problem = start_problem(list(self.settings.start), self.world, what="start parameter") \
+            if self.settings.start else ""
+        if problem:
+            raise ConfigError(problem)
         self.drone = SimDrone(self.settings.start or self.world.start)
         self.rejected = 0
         self._last_t = self.now()
@@ -76,7 +90,13 @@ class SimNode(FlightNode):
         try:
             if path.header.frame_id and path.header.frame_id != self.settings.frame_id:
                 raise TrajectoryError(f"frame {path.header.frame_id!r}, expected {self.settings.frame_id!r}")
+            if len(path.poses) > MAX_PATH_KNOTS:  # checked before reading them
+                raise TrajectoryError(f"{len(path.poses)} knots (at most {MAX_PATH_KNOTS})")
             times, q = path_knots(path)
+            gaps = np.diff(times)
+            if len(gaps) and np.all(gaps > 0) and gaps.min() < MIN_KNOT_GAP_S:
+                raise TrajectoryError(f"knots {gaps.min() * 1e3:.3f} ms apart (at least {MIN_KNOT_GAP_S * 1e3:g} ms: "
+                                      "each knot is published as odometry when its stamp passes)")
             here = self.drone.state(times[0] if len(times) else self.now())[:3]
             traj = self.drone.follow(times, q)
         except (TrajectoryError, ValueError) as e:

@@ -113,3 +113,54 @@ def test_the_node_bound_on_formulas(node):
     assert size(parse_spot(text)) > 500
     _status(node, "big", text, _now(node))
     assert _of(node, "big") == [] and node._monitor is None
+
+
+@pytest.fixture
+def ctx():
+    c = rclpy.Context()
+    rclpy.init(context=c)
+    yield c
+    rclpy.shutdown(context=c)
+
+
+def _path(times):
+    from geometry_msgs.msg import PoseStamped
+    from nav_msgs.msg import Path
+
+    from nl2ltl_ros.ros.convert import to_time
+
+    path = Path()
+    path.header.frame_id = "map"
+    for k, t in enumerate(times):
+        p = PoseStamped()
+        p.header.stamp = to_time(t)
+        p.pose.position.x, p.pose.position.y, p.pose.position.z = 6.0, 4.0, 1.0
+        p.pose.orientation.w = 1.0
+        path.poses.append(p)
+    return path
+
+
+def test_sim_refuses_a_path_of_too_many_or_too_dense_knots(ctx):
+    """100k knots 10 us apart blocked sim_node for 5.2 s (each knot is published as it passes)."""
+    from nl2ltl_ros.ros.sim_node import MAX_PATH_KNOTS, SimNode
+
+    sim = SimNode(context=ctx)
+    try:
+        t0 = sim.now()
+        sim._follow(_path([t0 + k * 1e-5 for k in range(1000)]))
+        sim._follow(_path([t0 + k * 0.01 for k in range(MAX_PATH_KNOTS + 1)]))
+        assert sim.rejected == 2
+        sim._follow(_path([t0 + k * 0.5 for k in range(41)]))  # a planner's Path
+        assert sim.rejected == 2
+    finally:
+        sim.destroy_node()
+
+
+def test_sim_start_parameter_outside_the_map_is_refused(ctx):
+    from rclpy.parameter import Parameter
+
+    from nl2ltl_ros.ros.params import ConfigError
+    from nl2ltl_ros.ros.sim_node import SimNode
+
+    with pytest.raises(ConfigError, match="start parameter position .* outside the map bounds"):
+        SimNode(context=ctx, parameter_overrides=[Parameter("start", value=[60.0, 4.0, 1.0])])
