@@ -24,7 +24,7 @@ from pathlib import Path
 
 from nl2ltl_ros.translation import TranslatorConfig
 from nl2ltl_ros.translation.evaluation import evaluate_model
-from nl2ltl_ros.cli.lifted_train import LIFTED_MAX_MINUTES, LIFTED_MAX_STEPS  # train --lifted's defaults
+from nl2ltl_ros.cli.lifted_train import LIFTED_MAX_STEPS  # train --lifted's default
 from nl2ltl_ros.translation.lifted_model import LiftedTranslator, train_lifted
 
 DOMAINS = ("drone", "cleanup", "pick")
@@ -66,7 +66,7 @@ def main() -> None:
     ap.add_argument("--work", type=Path, default=Path("/tmp/nl2ltl_lifted_heldout"))
     ap.add_argument("--reuse", action="store_true", help="reuse a model already trained under --work")
     ap.add_argument("--max-steps", type=int, default=LIFTED_MAX_STEPS)
-    ap.add_argument("--max-minutes", type=float, default=LIFTED_MAX_MINUTES)
+    ap.add_argument("--max-minutes", type=float, default=None)
     ap.add_argument("--train-only", action="store_true", help="train the models, score nothing")
     ap.add_argument("--per-pattern", type=int, default=None,
                     help="generic formulas per library pattern (default: train_lifted's); results keyed '<held>@<n>'")

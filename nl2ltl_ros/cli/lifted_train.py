@@ -5,10 +5,10 @@ from __future__ import annotations
 import argparse
 import sys
 
-#: default step ceiling and wall-clock cap of a lifted training (the held-out benchmark's settings):
-#: 450 steps take 7-11 minutes at one torch thread on a busy 2-core CPU
-LIFTED_MAX_STEPS = 450
-LIFTED_MAX_MINUTES = 9.5
+#: default step ceiling of a lifted training.  Training stops by steps, never by the clock unless
+#: --max-minutes asks, so the model is the same whatever the machine's load (only the minutes vary).
+#: The corpus (~25k rows with the pattern catalogue) is seen about 1.5 times.
+LIFTED_MAX_STEPS = 1200
 
 
 def run_lifted(args: argparse.Namespace) -> int:
@@ -21,7 +21,7 @@ def run_lifted(args: argparse.Namespace) -> int:
     if args.domain or args.train:
         print("error: --lifted synthesizes its own corpus: give --domains, not --domain/--train", file=sys.stderr)
         return 2
-    options = dict(base_model=args.base_model, max_minutes=args.max_minutes or LIFTED_MAX_MINUTES, batch_size=args.batch_size,
+    options = dict(base_model=args.base_model, max_minutes=args.max_minutes, batch_size=args.batch_size,
                    decoder_layers=args.decoder_layers, num_threads=args.threads, patience=args.patience,
                    validation_fraction=args.validation_fraction, progress=not args.quiet)
     if args.epochs is not None:

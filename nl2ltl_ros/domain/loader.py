@@ -44,7 +44,7 @@ from ..ltl.errors import LTLSyntaxError
 from ..ltl.grammar import Op
 from ..ltl.infix import InfixStyle, parse_infix
 from ..resources import config_dir
-from .model import AtomicProposition, Domain, Structure, Syntax
+from .model import SLOT_LETTERS, AtomicProposition, Domain, Structure, Syntax
 
 
 class DomainError(ValueError):
@@ -186,6 +186,11 @@ def _structure(s: dict, aps: list[AtomicProposition], where: str) -> Structure:
         raise DomainError(f"{where}: structure {name!r}: {e}") from None
     ap_names = [a.name for a in aps]
     placeholders = tuple(sorted(atoms(template) - set(ap_names)))
+    # an atom that is neither a slot letter nor an AP is a typo ("Fa" for "F a"), not a new slot
+    stray = [p for p in placeholders if p not in SLOT_LETTERS]
+    if stray:
+        raise DomainError(f"{where}: structure {name!r}: template atom {stray[0]!r} is neither a slot letter "
+                          f"({', '.join(SLOT_LETTERS)}) nor an AP of the domain")
 
     def pool(spec: Any) -> tuple[str, ...]:
         if isinstance(spec, str):

@@ -15,7 +15,7 @@ from functools import cached_property
 from pathlib import Path
 from typing import Mapping, Optional
 
-from ..ltl.ast import Atom, Formula, atoms, substitute
+from ..ltl.ast import Atom, Binary, Formula, Unary, atoms, substitute
 from ..ltl.canonical import CanonicalStyle, parse_canonical, print_canonical
 from ..ltl.errors import LTLSyntaxError
 from ..ltl.grammar import OP_SPECS
@@ -23,6 +23,10 @@ from ..ltl.incremental import canonical_start, infix_start, prefix_start
 from ..ltl.infix import InfixStyle, parse_infix, print_infix
 from ..ltl.prefix import parse_prefix, print_prefix
 from ..ltl.spot_bridge import to_spot_string
+
+
+#: the slot letters a structure template may use besides the domain's APs, in task order
+SLOT_LETTERS = ("a", "b", "c", "d", "e")
 
 
 class Syntax(str, enum.Enum):
@@ -84,6 +88,36 @@ class Structure:
 
     def instantiate(self, assignment: Mapping[str, str]) -> Formula:
         return substitute(self.template, {p: Atom(a) for p, a in assignment.items()})
+
+    def match(self, f: Formula) -> Optional[dict[str, str]]:
+        """The assignment that makes this structure ``f`` (None if none does): the template
+        walked against ``f`` node by node, each placeholder bound to one atom, then checked
+        against the fills.  Linear in the formula, so membership never needs the formula set
+        (which a 5-slot structure over 8 APs makes 6,720 formulas long)."""
+        binding: dict[str, str] = {}
+        todo = [(self.template, f)]
+        while todo:
+            t, g = todo.pop()
+            if isinstance(t, Atom) and t.name in self.placeholders:
+                if not isinstance(g, Atom) or binding.setdefault(t.name, g.name) != g.name:
+                    return None
+            elif type(t) is not type(g):
+                return None
+            elif isinstance(t, Unary):
+                if t.op is not g.op:
+                    return None
+                todo.append((t.operand, g.operand))
+            elif isinstance(t, Binary):
+                if t.op is not g.op:
+                    return None
+                todo.extend(((t.left, g.left), (t.right, g.right)))
+            elif t != g:
+                return None
+        if self.distinct and len(set(binding.values())) < len(binding):
+            return None
+        if any(all(binding[p] in block[p] for p in self.placeholders) for block in self.fills):
+            return binding
+        return None
 
 
 @dataclass(frozen=True)
@@ -184,6 +218,10 @@ class Domain:
     @cached_property
     def formula_set(self) -> frozenset[Formula]:
         return frozenset(self.formulas)
+
+    def contains(self, f: Formula) -> bool:
+        """Is ``f`` one of the domain's formulas?  (By matching structures, not by the set.)"""
+        return any(s.match(f) is not None for s in self.structures)
 
     def structure_of(self, f: Formula) -> Optional[Structure]:
         """The first structure that generates ``f`` (None if none does)."""

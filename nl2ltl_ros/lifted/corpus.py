@@ -18,10 +18,24 @@ from dataclasses import dataclass, field
 
 from ..domain import Domain, load_domain
 from ..domain.loader import domain_from_dict
-from ..ltl.ast import atoms
+from ..ltl.ast import Atom, atoms, substitute
+from ..ltl.infix import parse_infix
+from .catalogue import instances, pair
+from .catalogue_english import say
 from .grounding import GroundingError, lift, lift_formula
-from .nouns import generic_domain_dict
+from .nouns import GENERIC_REFERENCES, generic_domain_dict
 from .patterns import MAX_REFERENCES, PATTERNS, lifted_domain, pattern_slots
+
+#: catalogue commands per pattern instance, and per place it names beyond the first (longer
+#: lists and more orders to learn); noise and register rates as the rules paraphraser's
+CATALOGUE_ROWS = 60
+CATALOGUE_ROWS_PER_PLACE = 25
+CATALOGUE_NOISE = 0.1
+#: commands that say two catalogue patterns at once, any two, five places at most (beyond the
+#: library's own combinations with avoidance): the model learns conjunction, not a list of pairs
+CATALOGUE_PAIRS = 2500
+#: patterns too long to say beside another one
+_UNPAIRED = ("strictly_ordered_patrolling", "ordered_patrolling", "fair_patrolling", "fair_visit")
 
 
 @dataclass
@@ -43,11 +57,20 @@ GENERIC_TEMPLATES = {
 }
 
 
+_GENERIC: list = []
+
+
 def generic_domain() -> Domain:
-    """The generic pseudo-domain with every library pattern as a structure."""
-    structures = [{"name": n, "template": t, **({"english": GENERIC_TEMPLATES[n]} if n in GENERIC_TEMPLATES else {})}
-                  for n, t in PATTERNS]
-    return domain_from_dict(generic_domain_dict(structures))
+    """The generic pseudo-domain with the dataset structures of the library (the catalogue's
+    commands are written by :func:`catalogue_rows`, not by back-translation)."""
+    from .patterns import DATASET_PATTERNS
+
+    if not _GENERIC:
+        structures = [{"name": n, "template": t,
+                       **({"english": GENERIC_TEMPLATES[n]} if n in GENERIC_TEMPLATES else {})}
+                      for n, t in DATASET_PATTERNS]
+        _GENERIC.append(domain_from_dict(generic_domain_dict(structures)))
+    return _GENERIC[0]
 
 
 def _sample_formulas(domain: Domain, per_pattern: int, rng: random.Random) -> list:
@@ -56,6 +79,47 @@ def _sample_formulas(domain: Domain, per_pattern: int, rng: random.Random) -> li
         assignments = s.assignments()
         rng.shuffle(assignments)
         out.extend(s.instantiate(a) for a in assignments[:per_pattern])
+    return out
+
+
+def catalogue_rows(rng: random.Random, per_instance: int = CATALOGUE_ROWS,
+                   per_place: int = CATALOGUE_ROWS_PER_PLACE) -> list[dict]:
+    """Commands for every catalogue instance over the generic references, said by
+    :func:`.catalogue_english.say` and filled by the realiser (domain rows: natural, raw)."""
+    from ..synthesis.paraphrase import noise as nz
+    from ..synthesis.realise import RandomChoice, Realiser
+
+    gen = generic_domain()
+    realiser = Realiser(gen, RandomChoice(rng))
+    names = [n for n, *_ in GENERIC_REFERENCES]
+    protected = nz.protected_words(t for a in gen.aps for t in (a.phrase, *a.descriptions))
+    out = []
+    single = [i for i in instances() if len(i.parts) == 1 and i.parts[0][0] not in _UNPAIRED and i.places <= 4]
+    pairs = []
+    while len(pairs) < CATALOGUE_PAIRS * per_instance // CATALOGUE_ROWS:
+        a, b = rng.sample(single, 2)
+        if a.places + b.places <= MAX_REFERENCES:
+            pairs.append(pair(a, b))
+    todo = [(i, per_instance + per_place * (i.places - 1)) for i in instances()] + [(p, 1) for p in pairs]
+    for inst, count in todo:
+        template = parse_infix(inst.template)
+        slots = sorted(atoms(template))
+        for _ in range(count):
+            roles = dict(zip(slots, rng.sample(names, len(slots))))
+            f = substitute(template, {r: Atom(ap) for r, ap in roles.items()})
+            text = nz.tidy(realiser.fill(say(inst, rng), roles))
+            u = rng.random()
+            if u < 0.12:
+                text = nz.polite(text, rng)
+            elif u < 0.2:
+                text = nz.narrative(text, rng)
+            elif u < 0.25:
+                text = nz.terse(text, rng)
+            if rng.random() < 0.3:
+                text = nz.contract(text, rng)
+            if rng.random() < CATALOGUE_NOISE:
+                text = nz.add_noise(text, rng, protected)
+            out.append({"natural": " ".join(text.split()), "raw": gen.print(f, "raw"), "pattern": inst.name})
     return out
 
 
@@ -89,9 +153,11 @@ def lift_rows(rows: list[dict], domain: Domain, report: LiftedCorpusReport, max_
 
 
 def synthesize_lifted(sources: list[str], *, seed: int = 0, per_pattern: int = 150, per_sentence: int = 10,
-                      max_rows_per_source: int = 5000, progress: bool = False) -> tuple[list[dict], LiftedCorpusReport]:
-    """The lifted training corpus from the named source domains (names or YAML paths) and the
-    generic references.  Deterministic under ``seed``."""
+                      max_rows_per_source: int = 5000, catalogue: int = CATALOGUE_ROWS,
+                      progress: bool = False) -> tuple[list[dict], LiftedCorpusReport]:
+    """The lifted training corpus from the named source domains (names or YAML paths), the
+    generic references and the pattern catalogue (``catalogue`` commands per instance, more for
+    more places).  Deterministic under ``seed``."""
     from ..synthesis import SynthesisConfig, synthesize
 
     rng = random.Random(seed)
@@ -105,6 +171,9 @@ def synthesize_lifted(sources: list[str], *, seed: int = 0, per_pattern: int = 1
     gen = generic_domain()
     synth, _ = synthesize(gen, cfg, progress=progress, formulas=_sample_formulas(gen, per_pattern, rng))
     rows.extend(lift_rows(synth, gen, report, max_rows_per_source, rng))
+    said = catalogue_rows(rng, catalogue, CATALOGUE_ROWS_PER_PLACE * catalogue // CATALOGUE_ROWS)
+    lifted = lift_rows(said, gen, report, len(said), rng)
+    rows.extend(dict(r, source="catalogue") for r in lifted)
     seen, unique = set(), []
     for r in rows:
         key = (r["natural"], r["raw_ltl"])

@@ -23,7 +23,7 @@ from functools import lru_cache
 from typing import Sequence
 
 from ..domain import Domain
-from ..ltl.ast import Atom, Formula, atoms, substitute
+from ..ltl.ast import Atom, Formula, ac_key, atoms, substitute
 from .patterns import MAX_REFERENCES, PLACEHOLDERS, lifted_domain
 
 
@@ -63,12 +63,42 @@ def _implies(g: Formula, f: Formula) -> bool:
     return bool(spot.contains(to_spot(f), to_spot(g)))  # every trace of g is one of f
 
 
-def refinements(f: Formula, allowed: Sequence[Formula], split: bool = False):
+#: Spot inclusion checks one refinement search may make.  A 5-place domain allows ~1,500 lifted
+#: formulas at ~4 ms a check; the likeliest ones (same shape as f) are tried first, and a search
+#: that runs out finds nothing, which makes the answer ``clarify``: never a wrong ``ok``.
+CHECK_BUDGET = 300
+
+
+@lru_cache(maxsize=65536)
+def _shape(f: Formula) -> tuple:
+    """f with its atoms erased, up to the order of & / | operands."""
+    return ac_key(substitute(f, {a: Atom("_") for a in atoms(f)}))
+
+
+@lru_cache(maxsize=65536)
+def _key(f: Formula) -> tuple:
+    return ac_key(f)
+
+
+def refinements(f: Formula, allowed: Sequence[Formula], split: bool = False, budget: int = CHECK_BUDGET,
+                stronger: bool = True):
     """The allowed formulas that say what ``f`` says: the equivalent ones first, then the
     ones that imply it (satisfying them satisfies ``f``), each group in ``allowed``'s order.
     A domain that writes "go to a without b" as ``F a & G !b`` refines the library's
-    ``F(a & !b)``; ``F(a & F b)`` does not.  ``split``: the two groups as a pair."""
-    implied = [g for g in allowed if _implies(g, f)]
-    equal = [g for g in implied if _implies(f, g)]
-    stronger = [g for g in implied if g not in equal]
-    return (equal, stronger) if split else equal + stronger
+    ``F(a & !b)``; ``F(a & F b)`` does not.  ``split``: the two groups as a pair.
+
+    Formulas equal to ``f`` up to the order of & / | operands are equivalent without asking
+    Spot.  Spot is asked about at most ``budget`` others, same shape first; with
+    ``stronger=False`` (equivalents only) only same-shape ones, and none once one is equal."""
+    key, shape = _key(f), _shape(f)
+    same = [g for g in allowed if _key(g) == key]
+    if same and not stronger:
+        return (same, []) if split else same
+    rest = [g for g in allowed if _key(g) != key]
+    alike = [g for g in rest if _shape(g) == shape]
+    todo = (alike + [g for g in rest if _shape(g) != shape]) if stronger else alike
+    checked = set(todo[:max(0, budget)])
+    implied = [g for g in allowed if _key(g) == key or (g in checked and _implies(g, f))]
+    equal = [g for g in implied if _key(g) == key or _implies(f, g)]
+    strong = [g for g in implied if g not in equal]
+    return (equal, strong) if split else equal + strong

@@ -4,9 +4,10 @@ A lifted formula names its referring expressions by order of first mention in
 the command: ``alpha`` is the first place or object the command names, ``bravo``
 the second, and so on, whatever the formula's order (``go to B after A`` is
 ``F(bravo & F alpha)``).  The library holds the three datasets' structures and
-the common robot specification patterns (sequenced and unordered visits,
-patrol, response, avoidance, until, stay), so one model covers every domain
-whose tasks use them; a domain's own names never reach the model.
+the robotic-mission pattern catalogue (:mod:`.catalogue`: visits, surveillance,
+avoidance, reactions, wait, stay, and their combinations with avoidance, up to
+five places), so one model covers every domain whose tasks use them; a domain's
+own names never reach the model.
 
 The library is data in the same shape as a domain file, so it is a
 :class:`~nl2ltl_ros.domain.Domain` ("lifted") and every parser, printer,
@@ -19,15 +20,16 @@ from functools import lru_cache
 
 from ..domain import Domain
 from ..domain.loader import domain_from_dict
+from .catalogue import MAX_PLACES, SLOTS, instances
 
 #: placeholder atoms, in order of first mention (one word each for the tokenizer)
-PLACEHOLDERS = ("alpha", "bravo", "charlie", "delta")
+PLACEHOLDERS = ("alpha", "bravo", "charlie", "delta", "echo")
 #: the most referring expressions one lifted command may carry
-MAX_REFERENCES = 3
+MAX_REFERENCES = MAX_PLACES
 LIFTED_DOMAIN = "lifted"
 
-#: (name, template over a/b/c); the template's letters are the pattern's slots
-PATTERNS: tuple[tuple[str, str], ...] = (
+#: the three datasets' structures (name, template over slot letters)
+DATASET_PATTERNS: tuple[tuple[str, str], ...] = (
     ("visit", "F a"),
     ("sequenced_visit", "F(a & F b)"),
     ("sequenced_visit_3", "F(a & F(b & F c))"),
@@ -46,7 +48,25 @@ PATTERNS: tuple[tuple[str, str], ...] = (
     ("until", "a U b"),
     ("scan_and_pick", "G((a U !b) & F b)"),  # keep doing a until b shows up, then get b (pick)
 )
-_SLOTS = ("a", "b", "c")
+
+
+def _library() -> tuple[tuple[str, str], ...]:
+    """The dataset structures, then every catalogue instance whose formula they lack."""
+    from ..ltl.infix import parse_infix
+
+    seen = {parse_infix(t) for _, t in DATASET_PATTERNS}
+    out = list(DATASET_PATTERNS)
+    for inst in instances():
+        f = parse_infix(inst.template)
+        if f not in seen:
+            seen.add(f)
+            out.append((inst.name, inst.template))
+    return tuple(out)
+
+
+#: (name, template over slot letters a…e); the template's letters are the pattern's slots
+PATTERNS: tuple[tuple[str, str], ...] = _library()
+_SLOTS = SLOTS
 
 
 def pattern_slots(template: str) -> int:
@@ -71,11 +91,11 @@ def lifted_domain_dict(references: int | None = None) -> dict:
         text = template
         structures.append({"name": name, "template": text,
                            "fill": [{s: pool for s in _SLOTS[:k]}], "distinct": True})
-    aps = [{"name": p, "phrase": p, "descriptions": [p], "tags": ["placeholder"]}
+    aps = [{"name": p, "letter": p, "phrase": p, "descriptions": [p], "tags": ["placeholder"]}
            for p in PLACEHOLDERS[: references or MAX_REFERENCES]]
     return {"name": LIFTED_DOMAIN if references is None else f"{LIFTED_DOMAIN}_{references}",
             "description": "lifted LTL pattern library over placeholder atoms",
-            "raw_syntax": "infix", "atomic_propositions": aps, "structures": structures}
+            "raw_syntax": "prefix", "atomic_propositions": aps, "structures": structures}
 
 
 @lru_cache(maxsize=None)

@@ -149,6 +149,12 @@ class TranslatorConfig:
     # rather than act on a guess.
     confidence_threshold: float = field(default=0.5, metadata=meta(
         "Below this confidence the answer is status clarify", 0.0, 1.0, read_only=True))
+    # An answer whose formula lacks what the command's words ask for (repetition, a count, a
+    # reaction, avoidance, an order; nl2ltl_ros/lifted/cues.py), or says what they do not, is
+    # status clarify whatever its confidence: confidence is the model's belief in its reading,
+    # and off its training language it can be sure and wrong.
+    meaning_check: bool = field(default=True, metadata=meta(
+        "Check each answer against the command's words; a disagreement makes it clarify", read_only=True))
     # The threshold as a risk: the lowest confidence whose accepted answers had at most this
     # error rate on the model's validation split (manifest ``calibration``); wins over
     # confidence_threshold when set.

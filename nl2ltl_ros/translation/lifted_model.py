@@ -25,7 +25,8 @@ from pathlib import Path
 from typing import Optional, Sequence, Union
 
 from ..domain import Domain, load_domain
-from ..lifted.corpus import synthesize_lifted
+from ..lifted.corpus import CATALOGUE_ROWS, synthesize_lifted
+from ..lifted.cues import disagreement
 from ..lifted.grounding import GroundingError, LiftedCommand, ground, lift, lift_with_readings
 from ..lifted.domain_patterns import allowed_lifted, refinements
 from ..lifted.patterns import LIFTED_DOMAIN, MAX_REFERENCES, PLACEHOLDERS, lifted_domain
@@ -45,7 +46,7 @@ def is_lifted(manifest: Manifest) -> bool:
 
 
 def train_lifted(domains: Sequence[str], out_dir: Union[str, Path], *, seed: int = 0, per_pattern: int = 150,
-                 per_sentence: int = 10, callbacks: Sequence = (), **train_options):
+                 per_sentence: int = 10, catalogue: int = CATALOGUE_ROWS, callbacks: Sequence = (), **train_options):
     """Synthesize the lifted corpus of ``domains`` and train on it; ``train_options`` are
     :class:`TrainConfig` fields (max_steps, max_minutes, num_threads, progress, …)."""
     from ..synthesis.pipeline import write_jsonl
@@ -57,6 +58,7 @@ def train_lifted(domains: Sequence[str], out_dir: Union[str, Path], *, seed: int
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     rows, report = synthesize_lifted(list(domains), seed=seed, per_pattern=per_pattern, per_sentence=per_sentence,
+                                     catalogue=catalogue,
                                      progress=bool(train_options.get("progress", False)))
     corpus = write_jsonl(rows, out / CORPUS_NAME)
     cfg = TrainConfig(domain=LIFTED_DOMAIN, train_file=corpus, out_dir=out, seed=seed, **train_options)
@@ -150,8 +152,13 @@ class LiftedTranslator:
                 results[i] = self._ground(texts[i] if isinstance(texts[i], str) else r.natural, r, *lifted[i])
         return results  # type: ignore[return-value]
 
-    @staticmethod
-    def _project(constrained: TranslationResult, free: TranslationResult, allowed) -> TranslationResult:
+    def _no_shape(self, reading) -> str:
+        names = sorted({s.name for s in self.domain.structures})
+        shown = ", ".join(names[:12]) + (f", and {len(names) - 12} more" if len(names) > 12 else "")
+        return (f"none of the task shapes of domain {self.domain.name!r} says what the command asks "
+                f"(read as {to_spot_string(reading)}); supported shapes: {shown}")
+
+    def _project(self, constrained: TranslationResult, free: TranslationResult, allowed) -> TranslationResult:
         """The domain-constrained answer, led by the domain formula that refines the model's
         unconstrained best reading (equivalent, else implying it; see
         :func:`~nl2ltl_ros.lifted.domain_patterns.refinements`).  The trie alone makes the
@@ -168,14 +175,14 @@ class LiftedTranslator:
             if c.formula in allowed:
                 pick = c.formula
             else:
-                equal = refinements(c.formula, allowed, split=True)[0]
+                equal = refinements(c.formula, allowed, split=True, stronger=False)[0]
                 pick = next((g for g in ranked if g in equal), equal[0] if equal else None)
             if pick is not None:
                 break
         if pick is None:  # none: the domain's formula that implies the model's best reading
             implying = refinements(best.formula, allowed, split=True)[1]
-            if not implying:
-                return constrained
+            if not implying:  # no declared shape says what the model read: ask, never a guess as ok
+                return replace(constrained, status=TranslationStatus.CLARIFY, error=self._no_shape(best.formula))
             pick = next((g for g in ranked if g in implying), implying[0])
         lead = ranked.get(pick) or Candidate(lifted_domain().print(pick, "raw"), None, best.score,
                                              best.probability, pick)
@@ -239,12 +246,15 @@ class LiftedTranslator:
             return TranslationResult(TranslationStatus.ERROR, natural, self.name, confidence=r.confidence,
                                      latency_ms=r.latency_ms, error="the lifted formula could not be grounded")
         # the domain's own formula set first (its fills: which APs go where), each group in beam order
-        in_set = [c for c in cands if c.formula in self.domain.formula_set]
+        in_set = [c for c in cands if self.domain.contains(c.formula)]
         if in_set and not ambiguous:
-            cands = in_set + [c for c in cands if c.formula not in self.domain.formula_set]
+            cands = in_set + [c for c in cands if c not in in_set]
         f = cands[0].formula
         status = TranslationStatus.CLARIFY if ambiguous else r.status
-        question = cmd.question() if ambiguous else ""
+        question = cmd.question() if ambiguous else (r.error if r.status is TranslationStatus.CLARIFY else "")
+        why = disagreement(natural, f) if self.config.meaning_check else None
+        if why:
+            status, question = TranslationStatus.CLARIFY, "; ".join(x for x in (question, why) if x)
         return TranslationResult(status, natural, self.name, formula=f, canonical=self.domain.print(f, "canonical"),
                                  raw=self.domain.print(f, "raw"), ltl=cands[0].ltl, confidence=r.confidence,
                                  candidates=cands[: self.config.top_k], latency_ms=r.latency_ms, error=question)

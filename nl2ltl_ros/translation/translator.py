@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Optional, Sequence, Union
 
 from ..domain import load_domain
+from ..lifted.cues import disagreement
 from ..ltl.ast import ac_key
 from ..ltl.errors import LTLSyntaxError
 from ..ltl.spot_bridge import to_spot_string
@@ -258,6 +259,10 @@ class Translator:
                                      error=f"the model's output is not a formula of domain {self.domain.name!r}: {top.text!r}")
         status = TranslationStatus.OK if confidence >= self.threshold else TranslationStatus.CLARIFY
         f = top.formula
+        # a lifted model's inner answers are checked by LiftedTranslator, on the formula it grounds
+        why = disagreement(natural, f) if self.config.meaning_check and self.domain.name != "lifted" else None
+        if why:
+            status = TranslationStatus.CLARIFY
         return TranslationResult(status, natural, self.name, formula=f, canonical=self.domain.print(f, "canonical"),
                                  raw=self.domain.print(f, "raw"), ltl=top.ltl, confidence=confidence,
-                                 candidates=shown, latency_ms=ms)
+                                 candidates=shown, latency_ms=ms, error=why or "")

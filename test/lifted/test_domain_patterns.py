@@ -10,7 +10,7 @@ from nl2ltl_ros.ltl.infix import parse_infix
 
 def _printed(domain: str, k: int) -> set[str]:
     lib = lifted_domain()
-    return {lib.print(f) for f in allowed_lifted(load_domain(domain), k).formulas}
+    return {lib.print(f, "infix") for f in allowed_lifted(load_domain(domain), k).formulas}
 
 
 def test_each_dataset_keeps_its_own_convention_for_go_without():

@@ -97,7 +97,8 @@ def test_lifting_a_label_and_grounding_it_round_trip():
     f = drone.parse("F ( blue_room & F ( green_room ) )")
     mapping = {"alpha": "green_room", "bravo": "blue_room"}
     g = lift_formula(f, mapping)
-    assert lifted_domain().print(g) == "F ( bravo & F ( alpha ) )"
+    assert lifted_domain().print(g, "infix") == "F ( bravo & F ( alpha ) )"
+    assert lifted_domain().print(g) == "F & bravo F alpha"  # the lifted labels are prefix: half the tokens
     assert ground(g, mapping, drone) == f
     with pytest.raises(GroundingError):
         lift_formula(f, {"alpha": "green_room"})

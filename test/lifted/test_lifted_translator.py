@@ -22,7 +22,7 @@ from .test_grounding import NEW_DOMAIN  # noqa: E402
 @pytest.fixture(scope="module")
 def lifted_model(tmp_path_factory):
     out = tmp_path_factory.mktemp("lifted") / "model"
-    train_lifted(["pick"], out, per_pattern=2, per_sentence=2, max_steps=6, batch_size=8, encoder_layers=1,
+    train_lifted(["pick"], out, per_pattern=2, per_sentence=2, catalogue=2, max_steps=6, batch_size=8, encoder_layers=1,
                  decoder_layers=1, progress=False)
     return out
 

@@ -1,0 +1,120 @@
+# A harbour town (nl2ltl_ros's own test domain for the pattern catalogue): a drone or rover
+# moving between eight places.  No model is trained on it; its commands are the blind set
+# benchmarks/data/harbour_blind.jsonl, written from the catalogue's definitions alone by someone
+# who had not seen the synthesis code.  The structures are the task shapes those commands use
+# (their gold formulas over slot letters, a..e in order of first appearance), as a user would
+# declare the shapes their robot supports; the lifted translator answers only with these.
+name: harbour
+description: Harbour town for a delivery drone (nl2ltl_ros's pattern-catalogue test domain)
+raw_syntax: infix
+atomic_propositions:
+  - {name: lighthouse, phrase: the lighthouse, tags: [place], descriptions: ["the lighthouse", "the light house"]}
+  - {name: pier, phrase: the pier, tags: [place], descriptions: ["the pier", "the jetty"]}
+  - {name: fish_market, phrase: the fish market, tags: [place], descriptions: ["the fish market", "the fishmarket"]}
+  - {name: boathouse, phrase: the boathouse, tags: [place], descriptions: ["the boathouse", "the boat house"]}
+  - {name: customs_office, phrase: the customs office, tags: [place], descriptions: ["the customs office", "customs"]}
+  - {name: ferry_terminal, phrase: the ferry terminal, tags: [place], descriptions: ["the ferry terminal", "the ferry"]}
+  - {name: dry_dock, phrase: the dry dock, tags: [place], descriptions: ["the dry dock", "the drydock"]}
+  - {name: chapel, phrase: the chapel, tags: [place], descriptions: ["the chapel", "the seamen's chapel"]}
+structures:
+  - {name: visit_1, template: "F ( a )"}
+  - {name: visit_2, template: "F ( a ) & F ( b )"}
+  - {name: visit_3, template: "F ( a ) & F ( b ) & F ( c )"}
+  - {name: visit_4, template: "F ( a ) & F ( b ) & F ( c ) & F ( d )"}
+  - {name: visit_5, template: "F ( a ) & F ( b ) & F ( c ) & F ( d ) & F ( e )"}
+  - {name: sequenced_visit_1, template: "F ( a & F ( b ) )"}
+  - {name: sequenced_visit_2, template: "F ( a & F ( b & F ( c ) ) )"}
+  - {name: sequenced_visit_3, template: "F ( a & F ( b & F ( c & F ( d ) ) ) )"}
+  - {name: sequenced_visit_4, template: "F ( a & F ( b & F ( c & F ( d & F ( e ) ) ) ) )"}
+  - {name: ordered_visit_1, template: "F ( a & F ( b ) ) & ( ! ( b ) U a )"}
+  - {name: ordered_visit_2, template: "F ( a & F ( b & F ( c ) ) ) & ( ! ( b ) U a ) & ( ! ( c ) U b )"}
+  - {name: ordered_visit_3, template: "F ( a & F ( b & F ( c & F ( d ) ) ) ) & ( ! ( b ) U a ) & ( ! ( c ) U b ) & ( ! ( d ) U c )"}
+  - {name: ordered_visit_4, template: "F ( a & F ( b & F ( c & F ( d & F ( e ) ) ) ) ) & ( ! ( b ) U a ) & ( ! ( c ) U b ) & ( ! ( d ) U c ) & ( ! ( e ) U d )"}
+  - {name: strictly_ordered_visit_1, template: "F ( a & F ( b ) ) & ( ! ( b ) U a ) & ( ! ( a ) U a U ! ( a ) U b )"}
+  - {name: strictly_ordered_visit_2, template: "F ( a & F ( b & F ( c ) ) ) & ( ! ( b ) U a ) & ( ! ( c ) U b ) & ( ! ( a ) U a U ! ( a ) U b ) & ( ! ( b ) U b U ! ( b ) U c )"}
+  - {name: strictly_ordered_visit_3, template: "F ( a & F ( b & F ( c & F ( d ) ) ) ) & ( ! ( b ) U a ) & ( ! ( c ) U b ) & ( ! ( d ) U c ) & ( ! ( a ) U a U ! ( a ) U b ) & ( ! ( b ) U b U ! ( b ) U c ) & ( ! ( c ) U c U ! ( c ) U d )"}
+  - {name: strictly_ordered_visit_4, template: "F ( a & F ( b & F ( c & F ( d & F ( e ) ) ) ) ) & ( ! ( b ) U a ) & ( ! ( c ) U b ) & ( ! ( d ) U c ) & ( ! ( e ) U d ) & ( ! ( a ) U a U ! ( a ) U b ) & ( ! ( b ) U b U ! ( b ) U c ) & ( ! ( c ) U c U ! ( c ) U d ) & ( ! ( d ) U d U ! ( d ) U e )"}
+  - {name: fair_visit_1, template: "F ( a ) & F ( b ) & G ( ( a & X ( ! ( a ) ) ) -> X ( ( ! ( a ) U b ) | G ( ! ( a ) ) ) ) & G ( ( b & X ( ! ( b ) ) ) -> X ( ( ! ( b ) U a ) | G ( ! ( b ) ) ) )"}
+  - {name: fair_visit_2, template: "F ( a ) & F ( b ) & F ( c ) & G ( ( a & X ( ! ( a ) ) ) -> X ( ( ! ( a ) U b ) | G ( ! ( a ) ) ) ) & G ( ( b & X ( ! ( b ) ) ) -> X ( ( ! ( b ) U c ) | G ( ! ( b ) ) ) ) & G ( ( c & X ( ! ( c ) ) ) -> X ( ( ! ( c ) U a ) | G ( ! ( c ) ) ) )"}
+  - {name: fair_visit_3, template: "F ( a ) & F ( b ) & F ( c ) & F ( d ) & G ( ( a & X ( ! ( a ) ) ) -> X ( ( ! ( a ) U b ) | G ( ! ( a ) ) ) ) & G ( ( b & X ( ! ( b ) ) ) -> X ( ( ! ( b ) U c ) | G ( ! ( b ) ) ) ) & G ( ( c & X ( ! ( c ) ) ) -> X ( ( ! ( c ) U d ) | G ( ! ( c ) ) ) ) & G ( ( d & X ( ! ( d ) ) ) -> X ( ( ! ( d ) U a ) | G ( ! ( d ) ) ) )"}
+  - {name: patrolling_1, template: "G ( F ( a ) )"}
+  - {name: patrolling_2, template: "G ( F ( a ) ) & G ( F ( b ) )"}
+  - {name: patrolling_3, template: "G ( F ( a ) ) & G ( F ( b ) ) & G ( F ( c ) )"}
+  - {name: patrolling_4, template: "G ( F ( a ) ) & G ( F ( b ) ) & G ( F ( c ) ) & G ( F ( d ) )"}
+  - {name: patrolling_5, template: "G ( F ( a ) ) & G ( F ( b ) ) & G ( F ( c ) ) & G ( F ( d ) ) & G ( F ( e ) )"}
+  - {name: sequenced_patrolling_1, template: "G ( F ( a & F ( b ) ) )"}
+  - {name: sequenced_patrolling_2, template: "G ( F ( a & F ( b & F ( c ) ) ) )"}
+  - {name: sequenced_patrolling_3, template: "G ( F ( a & F ( b & F ( c & F ( d ) ) ) ) )"}
+  - {name: sequenced_patrolling_4, template: "G ( F ( a & F ( b & F ( c & F ( d & F ( e ) ) ) ) ) )"}
+  - {name: ordered_patrolling_1, template: "G ( F ( a & F ( b ) ) ) & ( ! ( b ) U a ) & G ( ( b & X ( ! ( b ) ) ) -> X ( ! ( b ) U a ) ) & G ( ( a & X ( ! ( a ) ) ) -> X ( ! ( a ) U b ) )"}
+  - {name: ordered_patrolling_2, template: "G ( F ( a & F ( b & F ( c ) ) ) ) & ( ! ( b ) U a ) & ( ! ( c ) U b ) & G ( ( b & X ( ! ( b ) ) ) -> X ( ! ( b ) U a ) ) & G ( ( c & X ( ! ( c ) ) ) -> X ( ! ( c ) U b ) ) & G ( ( a & X ( ! ( a ) ) ) -> X ( ! ( a ) U c ) )"}
+  - {name: ordered_patrolling_3, template: "G ( F ( a & F ( b & F ( c & F ( d ) ) ) ) ) & ( ! ( b ) U a ) & ( ! ( c ) U b ) & ( ! ( d ) U c ) & G ( ( b & X ( ! ( b ) ) ) -> X ( ! ( b ) U a ) ) & G ( ( c & X ( ! ( c ) ) ) -> X ( ! ( c ) U b ) ) & G ( ( d & X ( ! ( d ) ) ) -> X ( ! ( d ) U c ) ) & G ( ( a & X ( ! ( a ) ) ) -> X ( ! ( a ) U d ) )"}
+  - {name: strictly_ordered_patrolling_1, template: "G ( F ( a & F ( b & F ( c ) ) ) ) & ( ! ( b ) U a ) & ( ! ( c ) U b ) & G ( ( b & X ( ! ( b ) ) ) -> X ( ! ( b ) U a ) ) & G ( ( c & X ( ! ( c ) ) ) -> X ( ! ( c ) U b ) ) & G ( ( a & X ( ! ( a ) ) ) -> X ( ! ( a ) U c ) ) & G ( ( a & X ( ! ( a ) ) ) -> X ( ! ( a ) U b ) ) & G ( ( b & X ( ! ( b ) ) ) -> X ( ! ( b ) U c ) ) & G ( ( c & X ( ! ( c ) ) ) -> X ( ! ( c ) U a ) )"}
+  - {name: strictly_ordered_patrolling_2, template: "G ( F ( a & F ( b & F ( c & F ( d ) ) ) ) ) & ( ! ( b ) U a ) & ( ! ( c ) U b ) & ( ! ( d ) U c ) & G ( ( b & X ( ! ( b ) ) ) -> X ( ! ( b ) U a ) ) & G ( ( c & X ( ! ( c ) ) ) -> X ( ! ( c ) U b ) ) & G ( ( d & X ( ! ( d ) ) ) -> X ( ! ( d ) U c ) ) & G ( ( a & X ( ! ( a ) ) ) -> X ( ! ( a ) U d ) ) & G ( ( a & X ( ! ( a ) ) ) -> X ( ! ( a ) U b ) ) & G ( ( b & X ( ! ( b ) ) ) -> X ( ! ( b ) U c ) ) & G ( ( c & X ( ! ( c ) ) ) -> X ( ! ( c ) U d ) ) & G ( ( d & X ( ! ( d ) ) ) -> X ( ! ( d ) U a ) )"}
+  - {name: fair_patrolling_1, template: "G ( F ( a ) ) & G ( F ( b ) ) & G ( ( a & X ( ! ( a ) ) ) -> X ( ( ! ( a ) U b ) | G ( ! ( a ) ) ) ) & G ( ( b & X ( ! ( b ) ) ) -> X ( ( ! ( b ) U a ) | G ( ! ( b ) ) ) )"}
+  - {name: fair_patrolling_2, template: "G ( F ( a ) ) & G ( F ( b ) ) & G ( F ( c ) ) & G ( ( a & X ( ! ( a ) ) ) -> X ( ( ! ( a ) U b ) | G ( ! ( a ) ) ) ) & G ( ( b & X ( ! ( b ) ) ) -> X ( ( ! ( b ) U c ) | G ( ! ( b ) ) ) ) & G ( ( c & X ( ! ( c ) ) ) -> X ( ( ! ( c ) U a ) | G ( ! ( c ) ) ) )"}
+  - {name: fair_patrolling_3, template: "G ( F ( a ) ) & G ( F ( b ) ) & G ( F ( c ) ) & G ( F ( d ) ) & G ( ( a & X ( ! ( a ) ) ) -> X ( ( ! ( a ) U b ) | G ( ! ( a ) ) ) ) & G ( ( b & X ( ! ( b ) ) ) -> X ( ( ! ( b ) U c ) | G ( ! ( b ) ) ) ) & G ( ( c & X ( ! ( c ) ) ) -> X ( ( ! ( c ) U d ) | G ( ! ( c ) ) ) ) & G ( ( d & X ( ! ( d ) ) ) -> X ( ( ! ( d ) U a ) | G ( ! ( d ) ) ) )"}
+  - {name: global_avoidance_1, template: "G ( ! ( a ) )"}
+  - {name: global_avoidance_2, template: "G ( ! ( a ) ) & G ( ! ( b ) )"}
+  - {name: global_avoidance_3, template: "G ( ! ( a ) ) & G ( ! ( b ) ) & G ( ! ( c ) )"}
+  - {name: global_avoidance_4, template: "G ( ! ( a ) ) & G ( ! ( b ) ) & G ( ! ( c ) ) & G ( ! ( d ) )"}
+  - {name: global_avoidance_5, template: "G ( ! ( a ) ) & G ( ! ( b ) ) & G ( ! ( c ) ) & G ( ! ( d ) ) & G ( ! ( e ) )"}
+  - {name: past_avoidance_1, template: "! ( a ) U b"}
+  - {name: future_avoidance_1, template: "G ( a -> G ( ! ( b ) ) )"}
+  - {name: upper_restricted_avoidance_1, template: "! ( F ( a & ( a U ( ! ( a ) & F ( a ) ) ) ) )"}
+  - {name: upper_restricted_avoidance_2, template: "! ( F ( a & ( a U ( ! ( a ) & F ( a & ( a U ( ! ( a ) & F ( a ) ) ) ) ) ) ) )"}
+  - {name: upper_restricted_avoidance_3, template: "! ( F ( a & ( a U ( ! ( a ) & F ( a & ( a U ( ! ( a ) & F ( a & ( a U ( ! ( a ) & F ( a ) ) ) ) ) ) ) ) ) ) )"}
+  - {name: lower_restricted_avoidance_1, template: "F ( a & ( a U ( ! ( a ) & F ( a ) ) ) )"}
+  - {name: lower_restricted_avoidance_2, template: "F ( a & ( a U ( ! ( a ) & F ( a & ( a U ( ! ( a ) & F ( a ) ) ) ) ) ) )"}
+  - {name: exact_restricted_avoidance_1, template: "F ( a ) & ! ( F ( a & ( a U ( ! ( a ) & F ( a ) ) ) ) )"}
+  - {name: exact_restricted_avoidance_2, template: "F ( a & ( a U ( ! ( a ) & F ( a ) ) ) ) & ! ( F ( a & ( a U ( ! ( a ) & F ( a & ( a U ( ! ( a ) & F ( a ) ) ) ) ) ) ) )"}
+  - {name: exact_restricted_avoidance_3, template: "F ( a & ( a U ( ! ( a ) & F ( a & ( a U ( ! ( a ) & F ( a ) ) ) ) ) ) ) & ! ( F ( a & ( a U ( ! ( a ) & F ( a & ( a U ( ! ( a ) & F ( a & ( a U ( ! ( a ) & F ( a ) ) ) ) ) ) ) ) ) ) )"}
+  - {name: instantaneous_reaction_1, template: "G ( a -> b )"}
+  - {name: delayed_reaction_1, template: "G ( a -> F ( b ) )"}
+  - {name: prompt_reaction_1, template: "G ( a -> X ( b ) )"}
+  - {name: bound_delay_1, template: "G ( ( a -> X ( b ) ) & ( X ( b ) -> a ) )"}
+  - {name: wait_1, template: "a U b"}
+  - {name: stay_1, template: "F ( G ( a ) )"}
+  - {name: combination_1, template: "G ( F ( a ) ) & G ( F ( b ) ) & G ( ! ( c ) )"}
+  - {name: combination_2, template: "F ( a & F ( b ) ) & ( ! ( c ) U b )"}
+  - {name: combination_3, template: "F ( a ) & F ( b ) & G ( ! ( c ) )"}
+  - {name: combination_4, template: "F ( a ) & F ( G ( b ) )"}
+  - {name: combination_5, template: "G ( F ( a ) ) & G ( F ( b ) ) & ( ! ( c ) U d )"}
+  - {name: combination_6, template: "F ( a & F ( b & F ( c ) ) ) & G ( ! ( d ) )"}
+  - {name: combination_7, template: "G ( F ( a ) ) & G ( F ( b ) ) & G ( c -> G ( ! ( d ) ) )"}
+  - {name: combination_8, template: "F ( a ) & F ( b ) & ! ( F ( c & ( c U ( ! ( c ) & F ( c ) ) ) ) )"}
+  - {name: combination_9, template: "G ( a -> F ( b ) ) & G ( ! ( c ) )"}
+  - {name: combination_10, template: "F ( G ( a ) ) & G ( ! ( b ) )"}
+  - {name: combination_11, template: "G ( F ( a ) ) & G ( F ( b ) ) & G ( c -> d )"}
+  - {name: combination_12, template: "G ( F ( a & F ( b & F ( c ) ) ) ) & G ( ! ( d ) )"}
+  - {name: combination_13, template: "( a U b ) & F ( c ) & F ( d )"}
+  - {name: combination_14, template: "G ( F ( a ) ) & G ( F ( b ) ) & G ( F ( c ) ) & G ( ! ( d ) ) & G ( ! ( e ) )"}
+  - {name: combination_15, template: "F ( a & F ( b & F ( c ) ) ) & ( ! ( b ) U a ) & ( ! ( c ) U b ) & G ( ! ( d ) )"}
+  - {name: combination_16, template: "F ( a & ( a U ( ! ( a ) & F ( a ) ) ) ) & G ( ! ( b ) )"}
+  - {name: combination_17, template: "F ( a ) & ! ( F ( a & ( a U ( ! ( a ) & F ( a ) ) ) ) ) & F ( b ) & F ( c )"}
+  - {name: combination_18, template: "G ( a -> X ( b ) ) & G ( F ( c ) ) & G ( F ( d ) )"}
+  - {name: combination_19, template: "G ( F ( a ) ) & G ( F ( b ) ) & G ( ( a & X ( ! ( a ) ) ) -> X ( ( ! ( a ) U b ) | G ( ! ( a ) ) ) ) & G ( ( b & X ( ! ( b ) ) ) -> X ( ( ! ( b ) U a ) | G ( ! ( b ) ) ) ) & G ( ! ( c ) )"}
+  - {name: combination_20, template: "F ( a & F ( b & F ( c ) ) ) & ( ! ( b ) U a ) & ( ! ( c ) U b ) & ( ! ( a ) U a U ! ( a ) U b ) & ( ! ( b ) U b U ! ( b ) U c ) & G ( ! ( d ) )"}
+  - {name: combination_21, template: "F ( a ) & F ( b ) & G ( a -> G ( ! ( c ) ) )"}
+  - {name: combination_22, template: "F ( a & F ( b ) ) & F ( G ( c ) )"}
+  - {name: combination_23, template: "G ( ( a -> X ( b ) ) & ( X ( b ) -> a ) ) & G ( ! ( c ) )"}
+  - {name: combination_24, template: "F ( a ) & F ( b ) & G ( c -> F ( d ) )"}
+  - {name: combination_25, template: "G ( F ( a ) ) & G ( F ( b ) ) & ! ( F ( c & ( c U ( ! ( c ) & F ( c & ( c U ( ! ( c ) & F ( c ) ) ) ) ) ) ) )"}
+  - {name: combination_26, template: "F ( a ) & F ( b ) & F ( c ) & G ( d -> e )"}
+  - {name: combination_27, template: "G ( ! ( a ) ) & G ( ! ( b ) ) & F ( G ( c ) )"}
+  - {name: combination_28, template: "G ( F ( a & F ( b ) ) ) & ( ! ( b ) U a ) & G ( ( b & X ( ! ( b ) ) ) -> X ( ! ( b ) U a ) ) & G ( ( a & X ( ! ( a ) ) ) -> X ( ! ( a ) U b ) ) & G ( ! ( c ) )"}
+  - {name: combination_29, template: "( ! ( a ) U b ) & G ( ! ( c ) )"}
+  - {name: combination_30, template: "G ( a -> G ( ! ( b ) ) ) & F ( c ) & F ( d )"}
+  - {name: combination_31, template: "F ( a & F ( b & F ( c ) ) ) & ( ! ( d ) U b )"}
+  - {name: combination_32, template: "G ( F ( a ) ) & G ( F ( b ) ) & G ( ! ( c ) ) & G ( ! ( d ) ) & G ( ! ( e ) )"}
+  - {name: combination_33, template: "F ( a ) & F ( b ) & F ( c ) & F ( d ) & G ( ! ( e ) )"}
+  - {name: combination_34, template: "G ( F ( a & F ( b ) ) ) & G ( c -> G ( ! ( d ) ) )"}
+  - {name: combination_35, template: "( a U b ) & G ( ! ( c ) )"}
+  - {name: combination_36, template: "F ( a ) & F ( b ) & G ( ( a & X ( ! ( a ) ) ) -> X ( ( ! ( a ) U b ) | G ( ! ( a ) ) ) ) & G ( ( b & X ( ! ( b ) ) ) -> X ( ( ! ( b ) U a ) | G ( ! ( b ) ) ) ) & G ( ! ( c ) )"}
+  - {name: combination_37, template: "G ( a -> F ( b ) ) & G ( F ( c ) ) & G ( F ( d ) )"}
+  - {name: combination_38, template: "F ( a ) & F ( b ) & F ( c & ( c U ( ! ( c ) & F ( c ) ) ) ) & ! ( F ( c & ( c U ( ! ( c ) & F ( c & ( c U ( ! ( c ) & F ( c ) ) ) ) ) ) ) )"}
+  - {name: combination_39, template: "F ( G ( a ) ) & ( ! ( b ) U c )"}
+  - {name: combination_40, template: "F ( a & F ( b & F ( c ) ) ) & G ( ! ( d ) ) & G ( ! ( e ) )"}
+  - {name: combination_41, template: "G ( a -> X ( b ) ) & F ( c )"}
+  - {name: combination_42, template: "F ( a ) & F ( b ) & G ( ! ( c ) ) & G ( ! ( d ) )"}
+  - {name: combination_43, template: "G ( F ( a ) ) & G ( b -> G ( ! ( c ) ) )"}
