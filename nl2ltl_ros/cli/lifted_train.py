@@ -7,8 +7,8 @@ import sys
 
 #: default step ceiling of a lifted training.  Training stops by steps, never by the clock unless
 #: --max-minutes asks, so the model is the same whatever the machine's load (only the minutes vary).
-#: The corpus (~25k rows with the pattern catalogue) is seen about 1.5 times.
-LIFTED_MAX_STEPS = 1200
+#: The corpus (~28k rows with the pattern catalogue) is seen about 1.1 times.
+LIFTED_MAX_STEPS = 1000
 
 
 def run_lifted(args: argparse.Namespace) -> int:

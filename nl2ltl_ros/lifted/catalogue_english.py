@@ -354,14 +354,197 @@ SAYERS: dict[str, Callable] = {
 }
 
 
+# --- more ways to say each pattern (a second voice, mixed half and half with the first) ----
+def _names(s):
+    return [_np(r) for r in s]
+
+
+def _arrow(rng, s):
+    sep = _pick(rng, (" -> ", " > ", " , then ", " then ", " , ", " to ", " and then "))
+    return sep.join(_names(s))
+
+
+def _x_visit(rng, s):
+    lst = _all_of(rng, s)
+    return _pick(rng, (f"make sure to stop at {lst}", f"i want {lst} visited", f"{lst} need to be visited",
+                       f"drop in on {lst}", f"call at {lst}", f"cover {lst}", f"tour {lst}",
+                       f"your destinations are {lst}", f"go see {lst}", f"don't forget to visit {lst}",
+                       f"at some point during the mission , visit {lst}", f"hit {lst} at some point",
+                       f"be sure to get to {lst} before you finish", f"touch {lst}"))
+
+
+def _x_sequenced(rng, s):
+    if len(s) == 2:
+        a, b = s
+        return _pick(rng, (f"first {{{a}}} , then {{{b}}}", f"{{{a}}} first , after that {{{b}}}",
+                           f"go to {{{a}}} and afterwards to {{{b}}}", f"head to {{{a}}} ; once done , go to {{{b}}}",
+                           f"visit {{{a}}} and later {{{b}}}", f"{{{a}}} , followed by {{{b}}}",
+                           f"after {{{a}}} , visit {{{b}}}", f"go to {{{a}}} then continue to {{{b}}}",
+                           f"make your way to {{{a}}} and from there to {{{b}}}", f"reach {{{b}}} after you have been to {{{a}}}"))
+    return _pick(rng, (f"route : {_arrow(rng, s)}", f"go {_arrow(rng, s)}", f"visit {_arrow(rng, s)} in this sequence",
+                       f"first {_np(s[0])} , then {' , then '.join(_names(s[1:]))}",
+                       f"go to {_np(s[0])} , continue to {' , then to '.join(_names(s[1:]))}"))
+
+
+def _x_ordered(rng, s):
+    a, b = s[0], s[1]
+    tail = _pick(rng, ("never visit a place early", "never skip ahead", "do not visit any of them ahead of its turn",
+                       "no place may be visited before the one preceding it", "keep strictly to this order",
+                       "and never out of turn", "without reaching any of them before the one before it"))
+    if len(s) == 2 and rng.random() < 0.6:
+        return _pick(rng, (f"visit {{{a}}} before {{{b}}} and never go to {{{b}}} first",
+                           f"{{{b}}} only after {{{a}}} , and make sure you get to both",
+                           f"go to {{{a}}} and then {{{b}}} , and do not reach {{{b}}} before {{{a}}}",
+                           f"get to {{{b}}} eventually , but not until you have visited {{{a}}}",
+                           f"go to {{{b}}} but only once you have been to {{{a}}}"))
+    return f"{_pick(rng, ('visit', 'go to', 'go through'))} {_arrow(rng, s)} in order , {tail}"
+
+
+def _x_strict(rng, s):
+    once = _pick(rng, ("visiting each of them only once", "with no going back", "without going back to a place",
+                       "a single stop at each", "do not revisit any of them", "stopping at each only once",
+                       "each one a single time before moving on", "and never return to a place you have left"))
+    return f"{_pick(rng, ('visit', 'go to', 'go through'))} {_arrow(rng, s)} in that order , {once}"
+
+
+def _x_fair(rng, s, forever=False):
+    lst = _list(rng, s)
+    rule = _pick(rng, ("do not go back to one before visiting the next", "rotate between them",
+                       "never return to one before the next has been visited", "in a balanced way",
+                       "the same number of times each", "keeping the visits balanced", "taking turns"))
+    verb = "patrol" if forever else _pick(rng, ("visit", "go to"))
+    return f"{verb} {lst} {_forever(rng) + ' ' if forever else ''}, {rule}"
+
+
+def _x_patrol(rng, s):
+    lst = _all_of(rng, s)
+    return _pick(rng, (f"keep coming back to {lst}", f"visit {lst} over and over", f"do laps around {lst}",
+                       f"go to {lst} again and again", f"monitor {lst} continuously", f"make repeated visits to {lst}",
+                       f"keep touring {lst}", f"routinely visit {lst} forever", f"revisit {lst} endlessly",
+                       f"visit {lst} infinitely many times", f"keep checking on {lst} forever",
+                       f"patrol {lst} , and keep doing it forever", f"keep an eye on {lst} by visiting them again and again"))
+
+
+def _x_seq_patrol(rng, s):
+    return _pick(rng, (f"loop {_arrow(rng, s)}", f"go {_arrow(rng, s)} and start over , forever",
+                       f"keep cycling through {_list(rng, s)} in that order", f"repeat the route {_arrow(rng, s)} forever",
+                       f"forever go {_arrow(rng, s)}", f"do laps : {_arrow(rng, s)}",
+                       f"patrol the route {_arrow(rng, s)} {_forever(rng)}"))
+
+
+def _x_avoid(rng, s):
+    lst = _list(rng, s, "or")
+    both = _list(rng, s, "and")
+    return _pick(rng, (f"{both} {'is' if len(s) == 1 else 'are'} forbidden", f"don't go anywhere near {lst}",
+                       f"stay clear of {both}", f"avoid {both} at all costs", f"under no circumstances enter {lst}",
+                       f"keep your distance from {both}", f"{both} must be avoided",
+                       f"make sure you never end up in {lst}", f"do not set foot in {lst}",
+                       f"never , ever go to {lst}", f"you are not allowed in {lst}"))
+
+
+def _x_past(rng, s):
+    a, b = s
+    return _pick(rng, (f"don't enter {{{a}}} before you have visited {{{b}}}", f"only after visiting {{{b}}} may you enter {{{a}}}",
+                       f"{{{a}}} is forbidden until {{{b}}}", f"stay out of {{{a}}} till you have been to {{{b}}}",
+                       f"wait until you have been to {{{b}}} before going to {{{a}}}",
+                       f"no visiting {{{a}}} until {{{b}}} has been reached", f"keep out of {{{a}}} until after {{{b}}}"))
+
+
+def _x_future(rng, s):
+    a, b = s
+    return _pick(rng, (f"once {{{b}}} is visited , {{{a}}} is forbidden",
+                       f"after {{{b}}} , stay out of {{{a}}} for the rest of the mission",
+                       f"when you have been to {{{b}}} , don't go to {{{a}}} anymore",
+                       f"after going to {{{b}}} , never set foot in {{{a}}} again",
+                       f"a visit to {{{b}}} means no more visits to {{{a}}} afterwards",
+                       f"if you ever reach {{{b}}} , avoid {{{a}}} from then on"))
+
+
+def _x_counted(kind, k):
+    def say(rng, s):
+        a = s[0]
+        n = _pick(rng, _TIMES[k])
+        if kind == "at_most":
+            return _pick(rng, (f"{{{a}}} {n} max", f"at most {n} visits to {{{a}}}" if k > 1 else f"at most one visit to {{{a}}}",
+                               f"limit yourself to {n} at {{{a}}}", f"never visit {{{a}}} more than {n}",
+                               f"go to {{{a}}} no more than {n} during the mission"))
+        if kind == "at_least":
+            return _pick(rng, (f"visit {{{a}}} a minimum of {n}", f"go to {{{a}}} {n} or more", f"at least {n} visits to {{{a}}}",
+                               f"visit {{{a}}} on at least {n.replace('times', 'separate occasions') if 'times' in n else n} ",
+                               f"make at least {n} separate visits to {{{a}}}" if "times" not in n else f"make {n} or more trips to {{{a}}}"))
+        return _pick(rng, (f"{{{a}}} exactly {n}", f"visit {{{a}}} {n} , not more , not less", f"precisely {n} at {{{a}}}",
+                           f"go to {{{a}}} exactly {n} during the mission", f"{n} at {{{a}}} , exactly"))
+    return say
+
+
+def _x_instant(rng, s):
+    a, b = s
+    return _pick(rng, (f"be in {{{b}}} whenever you are in {{{a}}}", f"whenever you are at {{{a}}} , also be at {{{b}}}",
+                       f"while at {{{a}}} you must also be in {{{b}}}", f"being at {{{a}}} requires being in {{{b}}}"))
+
+
+def _x_delayed(rng, s):
+    a, b = s
+    return _pick(rng, (f"each time you visit {{{a}}} , visit {{{b}}} later", f"every visit to {{{a}}} must eventually be followed by {{{b}}}",
+                       f"always follow a visit to {{{a}}} with a trip to {{{b}}} at some point",
+                       f"whenever you've been to {{{a}}} , make sure {{{b}}} comes at some point after"))
+
+
+def _x_prompt(rng, s):
+    a, b = s
+    return _pick(rng, (f"immediately after {{{a}}} go to {{{b}}}, every time", f"after every visit to {{{a}}} , go directly to {{{b}}}",
+                       f"whenever at {{{a}}} , the very next place must be {{{b}}}", f"from {{{a}}} always go straight to {{{b}}}",
+                       f"every time you are at {{{a}}} , be at {{{b}}} right after"))
+
+
+def _x_bound(rng, s):
+    a, b = s
+    return _pick(rng, (f"go to {{{b}}} right after {{{a}}} and only right after {{{a}}}",
+                       f"be at {{{b}}} next if and only if you are at {{{a}}} now",
+                       f"{{{b}}} follows {{{a}}} immediately , and {{{b}}} only ever comes right after {{{a}}}"))
+
+
+def _x_wait(rng, s):
+    a, b = s
+    return _pick(rng, (f"hang around {{{a}}} until {{{b}}}", f"stay at {{{a}}} until you get to {{{b}}}",
+                       f"remain in {{{a}}} till {{{b}}}", f"wait in {{{a}}} , and only leave for {{{b}}}",
+                       f"keep waiting at {{{a}}} until {{{b}}} is reached", f"don't move from {{{a}}} until {{{b}}}"))
+
+
+def _x_stay(rng, s):
+    a = s[0]
+    return _pick(rng, (f"end at {{{a}}} and stay", f"finally stay at {{{a}}} forever", f"park at {{{a}}}",
+                       f"remain at {{{a}}} indefinitely after reaching it", f"go to {{{a}}} and stay there for good",
+                       f"your final destination is {{{a}}} , stay there", f"go to {{{a}}} and don't leave"))
+
+
+EXTRA: dict[str, Callable] = {
+    "visit": _x_visit, "sequenced_visit": _x_sequenced, "ordered_visit": _x_ordered, "strictly_ordered_visit": _x_strict,
+    "fair_visit": _x_fair, "fair_patrolling": lambda rng, s: _x_fair(rng, s, True), "patrolling": _x_patrol,
+    "sequenced_patrolling": _x_seq_patrol, "global_avoidance": _x_avoid, "past_avoidance": _x_past,
+    "future_avoidance": _x_future, "instantaneous_reaction": _x_instant, "delayed_reaction": _x_delayed,
+    "prompt_reaction": _x_prompt, "bound_delay": _x_bound, "wait": _x_wait, "stay": _x_stay,
+    **{f"{kind}_{k}": _x_counted(kind, k) for kind in ("at_most", "at_least", "exactly") for k in (1, 2, 3)},
+}
+#: wrappers people put around a task
+FRAMES = ("for this mission , {s}", "the drone should {s}", "{s} , thanks", "ok , {s}", "hey robot , {s}",
+          "task : {s}", "i'd like you to {s}", "mission : {s}", "robot , {s}", "{s} please", "today , {s}")
+
+
+def _one(name: str, rng: R, slots) -> str:
+    if name in EXTRA and rng.random() < 0.5:
+        return EXTRA[name](rng, slots)
+    return SAYERS[name](rng, slots)
+
+
 def say(inst: Instance, rng: R) -> str:
     """One English template (realiser slot language, roles = slot letters) for ``inst``."""
     offset, clauses = 0, []
     for name, n in inst.parts:
-        clauses.append(SAYERS[name](rng, SLOTS[offset:offset + n]))
+        clauses.append(_one(name, rng, SLOTS[offset:offset + n]))
         offset += n
     if len(clauses) == 1:
-        return clauses[0]
+        return _pick(rng, FRAMES).format(s=clauses[0]) if rng.random() < 0.08 else clauses[0]
     first, second = clauses
     join = _pick(rng, (" , and ", " and ", " , but ", " while you ", " ; ", " . also , ", " , and also ", " , "))
     if join == " while you " and not second.startswith(("avoid", "stay", "keep", "steer", "never")):

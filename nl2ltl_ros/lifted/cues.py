@@ -28,7 +28,7 @@ from ..ltl.grammar import Op
 
 #: phrases whose negation or order word does not mean avoidance or order (negation scope)
 _NEUTRAL = re.compile(r"\b(?:never|not|n't|do n't|don't|do not|without|no)\s+(?:ever\s+)?(?:stop|stopping|cease|ceasing|quit|quitting|"
-                      r"forget|forgetting|miss|missing|leave|leaving|fail|end|ending|delay|hesitat\w*|skip\w*)\b"
+                      r"forget|forgetting|miss|missing|leave|leaving|fail|delay|hesitat\w*|skip\w*)\b"
                       r"|\bno matter\b|\bnot only\b|\bno (?:more|less|fewer|later|sooner|other)\b|\bnot more\b|"
                       r"\bnot (?:less|fewer)\b|\bnever more\b|\b(?:does|do) ?n[o']t matter\b|\bno particular\b")
 _ANY_ORDER = re.compile(r"\b(?:in )?(?:any|whatever|no particular|whichever|random|either) (?:order|sequence)\b|"
@@ -48,21 +48,22 @@ _COUNT = re.compile(r"\b(?:twice|thrice|(?:one|two|three|four|five|\d+) (?:times
                     r"exactly (?:once|twice|thrice|one|two|three|four|five|\d+)|times exactly|"
                     r"(?:one|a single|1) (?:time|visit|stay)\b|"
                     r"no more than|more than|fewer than|less than|maximum|minimum|a single (?:time|visit)|"
-                    r"(?:only|just|exactly|precisely) once|once (?:only|at most|in total|and no more)|"
+                    r"(?:only|just|exactly|precisely) once(?! (?:you|i|we|it|they|the|that|alpha|bravo|charlie|delta|echo)\b)|"
+                    r"once (?:only|at most|in total|and no more)|"
                     r"one visit|single visit|a second time|a third time)\b"
                     r"|\bonce\s*(?:$|[,.;!?]|and\b|but\b|then\b|before\b|per\b|each\b)")
 _REACT = re.compile(r"\b(?:whenever|(?:every|each|any) ?time (?:you|the|we|it|i|that|a|an|alpha|bravo|charlie|delta|echo)\b|each visit|every visit|"
                     r"if and only if|only when|"
                     r"exactly when|iff)\b")
-_CONDITION = re.compile(r"\b(?:whenever|every|each|any ?time|if|when|while|as soon as|once|after|means|without|only|moment|from|"
+_CONDITION = re.compile(r"\b(?:whenever|every|each|any ?time|if|when|while|as soon as|once|after|means|without|only|moment|from|follow\w*|"
                         r"iff|whilst|being|inside|within)\b")
 _NEGATION = re.compile(r"\b(?:never|not|n't|no|nor|neither|avoid\w*|without|away|clear|off[- ]limits|out of|except|"
                        r"forbid\w*|prohibit\w*|banned|skip|stay off|under no|none|exclude\w*|refrain|shun\w*|bypass\w*|"
-                       r"evade|dodge|don't|dont|don t|isn t|opposite|other than)\b")
+                       r"evade|dodge|don't|dont|don t|isn t|opposite|other than|distance)\b")
 _ORDER = re.compile(r"\b(?:until|till|til|unless|before|after|afterwards?|first|then|order\w*|only|once|since|followed|"
                     r"later|next|wait\w*|stay\w*|remain\w*|hold\w*|keep|sequence|sequentially|prior|ahead|predecessor|"
                     r"earlier|turn|finally|through|via|reach\w*|now|if|on (?:your|the|its) way|lastly|last|subsequently|precede\w*|follow\w*|start|begin|end|->|>|"
-                    r"when|whenever|as long as|while|alternat\w*|fair\w*|equal\w*|rotation|between|cycle|circuit|turns?|as often|more than|others|evenly)\b")
+                    r"when|whenever|as long as|while|alternat\w*|fair\w*|equal\w*|rotation|between|cycle|circuit|turns?|as often|more than|others|evenly|same|balanc\w*)\b")
 
 
 def _normal(text: str) -> str:
