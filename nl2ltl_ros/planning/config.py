@@ -60,6 +60,10 @@ class PlannerConfig:
     thread is deterministic); the shares are the backstop.  ``coarser_first`` (no
     obstacles): first a plan of T/(2r) steps ending hovering, then the T/r one when that finds
     none (see :func:`~.refine.coarse_configs`).
+    ``robustness`` ρ [m]: positive atom occurrences are planned against their regions shrunk by
+    ρ, negative ones and obstacles against them grown by ρ (see :mod:`.robust`); ρ/2 and then 0
+    when that has no plan, said in the reason.  The plan's achieved space robustness is in
+    :attr:`~.results.PlanResult.robustness`.
     ``loop``: ``free`` lets the solver pick the loop-back step (λ, T binaries);
     ``hover`` fixes it to T-1 (the plan ends hovering); ``auto`` tries
     ``hover`` first and falls back to ``free`` when that is infeasible.
@@ -96,6 +100,7 @@ class PlannerConfig:
     pass_max_nodes: int = field(default=1, metadata=meta("Branch-and-bound nodes of each fine pass near the schedule (1: the root, with its heuristics; 0: only the time shares)", 0, 10_000_000))
     refine_passes: int = field(default=2, metadata=meta("Local search: at most this many windowed passes after the snap", 0, 100))
     schedule_window: int = field(default=2, metadata=meta("Obstacle worlds (free cells): first a schedule from a graph search over the cells and the formula's automaton, then the fine MILP with every binary within this many steps of it (0: off, straight to the coarse plans)", 0, 40))
+    robustness: float = field(default=0.2, metadata=meta("Robust satisfaction [m]: regions the formula needs are entered this deep and avoided regions and obstacles kept this far away, on the whole path (landmarks are 1 m cubes); when no plan meets it, half of it, then 0, and the reason says so (0: off)", 0.0, 2.0))
     snap_hold: int = field(default=4, metadata=meta("Snap: the coarse plan's region memberships stay fixed at fine steps where they hold for this many steps on either side, so only its switch times move (a faster first MILP; snapped again without it when that has no plan). 0: the snap may drop any membership", 0, 400))
 
     def __post_init__(self) -> None:

@@ -20,6 +20,7 @@ Each call builds its own model, so one :class:`Planner` may serve calls from sev
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from typing import Optional, Sequence, Union
@@ -37,7 +38,8 @@ from .precheck import unsatisfiable_reason
 from .refine import as_plan, coarse_configs, hold_schedule, resample, restrict_to_schedule
 from .results import ErrorKind, PlanResult, PlanStatus, Timing
 from .schedule import scheduled
-from .verify import verify_plan
+from .robust import robust_problem
+from .verify import plan_robustness, verify_plan
 from .world import World, load_world
 
 
@@ -50,6 +52,9 @@ MIN_PASS = 0.1  # s; a local-search pass started with less left only builds a mo
 # at any plan within 20% of that bound, often no better than the plan the pass started from (5%: a plan
 # that close to the bound is certified anyway)
 PASS_GAP = 0.05
+# shares of the time left for the tries at the margins robustness, robustness / 2 and 0 (Planner._robust):
+# most plans take a fraction of the first share; an unmet margin is mostly proven by the pre-checks in ms
+ROBUST_SHARES = (0.7, 0.5, 1.0)
 
 
 class PlanError(Exception):
@@ -99,8 +104,66 @@ class Planner:
             proof = unsatisfiable_reason(formula, self.world, x0[POS])
         if proof:
             return result(PlanStatus.INFEASIBLE, proof)
+        if cfg.robustness > 0 and (atoms(formula) or self.world.obstacles):
+            return self._robust(formula, text, cfg, x0, timing, t_call)
         attempt = self._search(formula, cfg, x0, t_call + cfg.time_limit, timing)
-        return finish(formula, self.world, self.dynamics, cfg, x0, attempt, timing, result, t_call)
+        out = finish(formula, self.world, self.dynamics, cfg, x0, attempt, timing, result, t_call)
+        if out.ok:
+            out.robustness = plan_robustness(formula, self.world, cfg, out.states, out.inputs, out.loop_index,
+                                             self.dynamics)
+        return out
+
+    def _robust(self, formula: Formula, text: str, cfg: PlannerConfig, x0: np.ndarray, timing: Timing,
+                t_call: float) -> PlanResult:
+        """Plan with the margin ``cfg.robustness`` (the problem rewritten by :func:`~.robust.robust_problem`:
+        regions needed shrunk, regions avoided and obstacles grown), else with half of it, else with
+        none, each try with ``ROBUST_SHARES`` of the time left (after a timeout straight to none); the
+        reason says which margin was met and why a larger one was not.  The plan is checked against the original formula and world too."""
+        deadline = t_call + cfg.time_limit
+        levels = (float(cfg.robustness), 0.5 * float(cfg.robustness), 0.0)
+        missed: list = []
+        last = None
+        for i, rho in enumerate(levels):
+            left = deadline - time.perf_counter()
+            if last is not None and left < MIN_PASS:
+                break
+            if last is not None and last.status is PlanStatus.TIMEOUT and rho > 0:
+                continue  # a hard problem, not a margin proven unmet: what is left goes to the plain one
+            if rho > 0:
+                f2, w2, notes = robust_problem(formula, self.world, rho, x0, cfg.margin)
+            else:
+                f2, w2, notes = formula, self.world, []
+            inner = Planner(cfg.replace(robustness=0.0, time_limit=max(0.1, left * ROBUST_SHARES[i])), w2,
+                            self.dynamics)
+            r = inner.plan(f2, start=x0)
+            for stage in ("coarse", "build", "solve", "verify", "precheck"):
+                setattr(timing, stage, getattr(timing, stage) + getattr(r.timing, stage))
+            last = r
+            if r.ok:
+                with timing.stage("verify"):
+                    bad = verify_plan(formula, self.world, cfg, r.states, r.inputs, r.loop_index, x0, self.dynamics)
+                if bad:  # cannot happen by monotonicity, unless round-off: the next margin decides
+                    missed.append(f"{rho:g} m: its plan failed the original check ({bad[0]})")
+                    continue
+                reason = r.reason
+                if missed:
+                    reason += (f"; robustness {cfg.robustness:g} m could not be met ({'; '.join(missed)}): planned "
+                               + (f"with a {rho:g} m margin" if rho > 0 else "without a margin"))
+                elif rho > 0:
+                    reason += f"; robust by {rho:g} m"
+                if notes:
+                    reason += " (" + "; ".join(notes) + ")"
+                rob = plan_robustness(formula, self.world, cfg, r.states, r.inputs, r.loop_index, self.dynamics)
+                timing.total = time.perf_counter() - t_call
+                return dataclasses.replace(r, formula=text, reason=reason, timing=timing, robustness=rob,
+                                           solve_time=timing.solve + timing.coarse, build_time=timing.build)
+            why = r.reason if len(r.reason) <= 160 else r.reason[:157] + "..."
+            missed.append(f"{rho:g} m: {r.status.value}: {why}")
+        timing.total = time.perf_counter() - t_call
+        tried = "; ".join(missed[:-1])
+        reason = last.reason + (f" (with a margin: {tried})" if tried else "")
+        return dataclasses.replace(last, formula=text, reason=reason, timing=timing,
+                                   solve_time=timing.solve + timing.coarse, build_time=timing.build)
 
     # -- stages -----------------------------------------------------------------------------
     def _parse(self, formula: Union[Formula, str]) -> tuple[Formula, str]:

@@ -108,6 +108,9 @@ class PlanResult:
     error_kind: Optional[ErrorKind] = None  # set exactly when status is ERROR
     timing: Timing = field(default_factory=Timing)
     lower_bound: float = math.nan  # a proven lower bound on the objective (effort bound or solver's dual bound)
+    # achieved space robustness [m] of the plan for the formula (NaN without a plan): every steady offset
+    # of the whole path shorter than it keeps the formula true (STL robustness, verify.plan_robustness)
+    robustness: float = math.nan
 
     @property
     def ok(self) -> bool:
@@ -137,6 +140,7 @@ class PlanResult:
             f"  solver    {self.solve_time:.3f} s solve + {self.build_time:.3f} s build, "
             f"{self.num_binaries} binaries, {self.num_variables} variables",
             f"  verified  {self.verified}",
+            f"  robust    {self.robustness:.3f} m (space robustness: the steady offset the plan tolerates)",
             f"  start     {np.round(self.positions[0], 3).tolist()}",
             f"  end       {np.round(self.positions[-1], 3).tolist()}",
         ]
@@ -163,6 +167,7 @@ class PlanResult:
             "error_kind": self.error_kind.value if self.error_kind else None,
             "timing": self.timing.to_dict(),
             "lower_bound": num(float(self.lower_bound)),
+            "robustness": num(float(self.robustness)),
             "verified": self.verified,
             "violations": list(self.violations),
             "times": np.asarray(self.times).tolist(),

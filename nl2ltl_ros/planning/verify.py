@@ -85,3 +85,13 @@ def verify_plan(formula: Formula, world: World, cfg: PlannerConfig, states: np.n
             when = f"; e.g. at t={times[odd[0]]:.2f} s the path is in {{{', '.join(sorted(dense_vals[odd[0]]))}}}" if odd else ""
             out.append("formula: false on the dense re-sampling between knots (corner cutting)" + when)
     return out
+
+
+def plan_robustness(formula: Formula, world: World, cfg: PlannerConfig, states: np.ndarray, inputs: np.ndarray,
+                    loop_index: int, dynamics=DOUBLE_INTEGRATOR) -> float:
+    """The plan's space robustness [m] for ``formula`` (:func:`~.robust.space_robustness`): STL
+    robustness of the signed distances to the atoms' regions on the dense path (the knots for
+    ``X``); every steady offset of the whole plan shorter than it keeps the formula true there."""
+    from .robust import space_robustness
+
+    return space_robustness(formula, world, states, inputs, loop_index, cfg.dt, cfg.dense_samples, dynamics)

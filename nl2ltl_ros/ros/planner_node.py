@@ -202,6 +202,8 @@ class PlannerNode(QueuedWorkerNode):
             self.publish(self._path_pub, path)
         payload = m.plan_status_payload(req.id, result, ltl=req.ltl, command=req.command, path_stamp=stamp,
                                         latency_ms=(time.perf_counter() - job.t0) * 1e3)
+        rob = float(getattr(result, "robustness", float("nan")))  # achieved space robustness [m]; NaN: no plan
+        payload["robustness"] = rob if -1e300 < rob < 1e300 else None
         payload.update(start.to_payload())
         m.validate(payload, "plan_status")
         if self.live is not None and result.ok:

@@ -110,7 +110,9 @@ def test_fine_passes_stop_where_the_plan_would_be_certified(monkeypatch):
     """The snap and the local-search passes get the objective at which :func:`certify` calls a plan
     optimal (effort bound x (1 + mip_gap)); the coarse MILP, whose plan is not the answer, gets none."""
     calls = _record_solves(monkeypatch)
-    cfg = small_config(horizon=24, dt=0.5, coarse_factor=4, mip_gap=0.2, max_improving_solutions=0, **ROOMY)
+    # robustness 0: the bound below is the original world's (with a margin the planner bounds the rewritten problem)
+    cfg = small_config(horizon=24, dt=0.5, coarse_factor=4, mip_gap=0.2, max_improving_solutions=0, **ROOMY,
+                       robustness=0.0)
     world = corridor()
     r = Planner(cfg, world).plan("F a & F b")
     assert r.ok and r.verified and "coarse-to-fine" in r.reason, r.reason

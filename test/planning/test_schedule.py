@@ -181,7 +181,7 @@ def test_a_schedule_longer_than_the_horizon_is_reported_with_what_to_change():
     """The walls patrol's cycle does not fit T·dt = 20 s: no schedule is tried, and the reason tells the
     user the estimate and that a longer horizon or dt may plan it (it does: T = 60 plans it)."""
     world = load_world("drone_walls")
-    cfg = PlannerConfig(world="drone_walls", time_limit=1.0)
+    cfg = PlannerConfig(world="drone_walls", time_limit=1.0, robustness=0.0)  # the schedule's own message
     patrol = parse_infix("G F landmark_1 & G F landmark_3")
     found_s: list = []
     assert first_schedule(patrol, world, cfg, start_state(world.start), found_s) is None
