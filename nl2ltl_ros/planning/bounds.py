@@ -36,6 +36,7 @@ from ..ltl.ast import Atom, Binary, Formula, Unary
 from ..ltl.grammar import Op
 from .legs import _lasso_cost, _legs_cost, _motion_time, _sweep_cost
 from .precheck import conjuncts, is_propositional
+from .robust import OUT_SUFFIX
 from .windows import window_bound
 from .world import World
 
@@ -98,6 +99,9 @@ def _targets(formula: Formula) -> tuple[list[list[Formula]], list[Formula]]:
             chains.append([c.operand.operand])
             cycle.append(c.operand.operand)
     resp = _responses(formula)
+    for p in list(resp):  # robust plans (.robust): p's grown region triggers; a visit of p's shrunk one is in it
+        if isinstance(p, Atom) and p.name.endswith(OUT_SUFFIX):
+            resp.setdefault(Atom(p.name[:-len(OUT_SUFFIX)]), resp[p])
     for chain in list(chains):
         if not chain or chain[-1] not in resp:
             continue

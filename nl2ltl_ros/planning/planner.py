@@ -52,8 +52,9 @@ MIN_PASS = 0.1  # s; a local-search pass started with less left only builds a mo
 # at any plan within 20% of that bound, often no better than the plan the pass started from (5%: a plan
 # that close to the bound is certified anyway)
 PASS_GAP = 0.05
-# shares of the time left for the tries at the margins robustness, robustness / 2 and 0 (Planner._robust):
-# most plans take a fraction of the first share; an unmet margin is mostly proven by the pre-checks in ms
+# shares of the time left for the tries at the margins robustness, robustness / 2 and 0 (Planner._robust), as
+# deadlines only (each try's stages keep their shares of the time left, so its plan is the one a plain call
+# finds): most plans take a fraction of the first share; an unmet margin is mostly proven by the pre-checks in ms
 ROBUST_SHARES = (0.7, 0.5, 1.0)
 
 
@@ -77,13 +78,15 @@ class Planner:
         self.dynamics = dynamics or DOUBLE_INTEGRATOR
 
     def plan(self, formula: Union[Formula, str], start: Optional[Sequence[float]] = None,
-             horizon: Optional[int] = None) -> PlanResult:
+             horizon: Optional[int] = None, deadline: Optional[float] = None) -> PlanResult:
         """Plan for ``formula`` (infix text or AST) from ``start``.
 
         ``start``: a ``(3,)`` position (the drone at rest and level there) or a full ``(12,)``
         state ``[p (3), θ (3), ṗ (3), θ̇ (3)]`` in the world frame, e.g. from odometry; a
         moving start is planned from its velocity.  None: ``config.start``, then the world's.
-        ``horizon`` overrides ``config.horizon`` for this call."""
+        ``horizon`` overrides ``config.horizon`` for this call; ``deadline`` (``time.perf_counter()``
+        seconds) ends the search earlier than ``time_limit`` while the stages keep their shares of
+        ``time_limit`` (the robust tries, :meth:`_robust`)."""
         t_call = time.perf_counter()
         cfg = self.config if horizon is None else self.config.replace(horizon=int(horizon))
         timing = Timing()
@@ -106,7 +109,8 @@ class Planner:
             return result(PlanStatus.INFEASIBLE, proof)
         if cfg.robustness > 0 and (atoms(formula) or self.world.obstacles):
             return self._robust(formula, text, cfg, x0, timing, t_call)
-        attempt = self._search(formula, cfg, x0, t_call + cfg.time_limit, timing)
+        end = t_call + cfg.time_limit if deadline is None else min(deadline, t_call + cfg.time_limit)
+        attempt = self._search(formula, cfg, x0, end, timing)
         out = finish(formula, self.world, self.dynamics, cfg, x0, attempt, timing, result, t_call)
         if out.ok:
             out.robustness = plan_robustness(formula, self.world, cfg, out.states, out.inputs, out.loop_index,
@@ -133,9 +137,8 @@ class Planner:
                 f2, w2, notes = robust_problem(formula, self.world, rho, x0, cfg.margin)
             else:
                 f2, w2, notes = formula, self.world, []
-            inner = Planner(cfg.replace(robustness=0.0, time_limit=max(0.1, left * ROBUST_SHARES[i])), w2,
-                            self.dynamics)
-            r = inner.plan(f2, start=x0)
+            inner = Planner(cfg.replace(robustness=0.0, time_limit=max(0.1, left)), w2, self.dynamics)
+            r = inner.plan(f2, start=x0, deadline=time.perf_counter() + max(0.1, left * ROBUST_SHARES[i]))
             for stage in ("coarse", "build", "solve", "verify", "precheck"):
                 setattr(timing, stage, getattr(timing, stage) + getattr(r.timing, stage))
             last = r
