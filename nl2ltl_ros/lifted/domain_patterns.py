@@ -63,10 +63,40 @@ def _implies(g: Formula, f: Formula) -> bool:
     return bool(spot.contains(to_spot(f), to_spot(g)))  # every trace of g is one of f
 
 
-#: Spot inclusion checks one refinement search may make.  A 5-place domain allows ~1,500 lifted
-#: formulas at ~4 ms a check; the likeliest ones (same shape as f) are tried first, and a search
-#: that runs out finds nothing, which makes the answer ``clarify``: never a wrong ``ok``.
-CHECK_BUDGET = 300
+#: Spot inclusion checks one refinement search may make (~4 ms each).  Candidates are first
+#: filtered by their truth on a fixed set of lasso words (a formula implied by another is true
+#: wherever it is), so Spot only confirms; a search that runs out finds nothing, which makes the
+#: answer ``clarify``: never a wrong ``ok``.
+CHECK_BUDGET = 200
+
+
+def _lassos() -> tuple:
+    import random
+
+    rng = random.Random(0)
+    out = []
+    for _ in range(24):
+        n = rng.randint(2, 9)
+        word = []
+        for _ in range(n):
+            u = rng.random()
+            word.append(frozenset() if u < 0.15 else frozenset(rng.sample(PLACEHOLDERS, 1 if u < 0.9 else 2)))
+        out.append((tuple(word), rng.randrange(n)))
+    return tuple(out)
+
+
+_LASSOS = _lassos()
+
+
+@lru_cache(maxsize=65536)
+def _fingerprint(f: Formula) -> tuple:
+    from ..ltl.trace import evaluate
+
+    return tuple(evaluate(f, w, loop) for w, loop in _LASSOS)
+
+
+def _may_imply(g: Formula, f: Formula) -> bool:
+    return all(b or not a for a, b in zip(_fingerprint(g), _fingerprint(f)))
 
 
 @lru_cache(maxsize=65536)
@@ -88,16 +118,18 @@ def refinements(f: Formula, allowed: Sequence[Formula], split: bool = False, bud
     ``F(a & !b)``; ``F(a & F b)`` does not.  ``split``: the two groups as a pair.
 
     Formulas equal to ``f`` up to the order of & / | operands are equivalent without asking
-    Spot.  Spot is asked about at most ``budget`` others, same shape first; with
-    ``stronger=False`` (equivalents only) only same-shape ones, and none once one is equal."""
-    key, shape = _key(f), _shape(f)
+    Spot; ``stronger=False`` looks for equivalents only and stops at such a match.  Others must
+    agree with ``f`` on a fixed set of lasso words (be true only where it is), and Spot is asked
+    about at most ``budget`` of those, same shape first."""
+    key = _key(f)
     same = [g for g in allowed if _key(g) == key]
     if same and not stronger:
         return (same, []) if split else same
-    rest = [g for g in allowed if _key(g) != key]
-    alike = [g for g in rest if _shape(g) == shape]
-    todo = (alike + [g for g in rest if _shape(g) != shape]) if stronger else alike
-    checked = set(todo[:max(0, budget)])
+    shape, mark = _shape(f), _fingerprint(f)
+    rest = [g for g in allowed if _key(g) != key and (
+        _may_imply(g, f) if stronger else _fingerprint(g) == mark)]
+    rest.sort(key=lambda g: _shape(g) != shape)
+    checked = set(rest[:max(0, budget)])
     implied = [g for g in allowed if _key(g) == key or (g in checked and _implies(g, f))]
     equal = [g for g in implied if _key(g) == key or _implies(f, g)]
     strong = [g for g in implied if g not in equal]

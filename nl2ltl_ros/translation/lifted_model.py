@@ -179,8 +179,9 @@ class LiftedTranslator:
                 pick = next((g for g in ranked if g in equal), equal[0] if equal else None)
             if pick is not None:
                 break
-        if pick is None:  # none: the domain's formula that implies the model's best reading
-            implying = refinements(best.formula, allowed, split=True)[1]
+        if pick is None:  # none: the domain's formula that says (or implies) the model's best reading
+            equal, stronger = refinements(best.formula, allowed, split=True)
+            implying = equal + stronger
             if not implying:  # no declared shape says what the model read: ask, never a guess as ok
                 return replace(constrained, status=TranslationStatus.CLARIFY, error=self._no_shape(best.formula))
             pick = next((g for g in ranked if g in implying), implying[0])

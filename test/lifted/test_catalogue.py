@@ -16,7 +16,7 @@ import pytest
 
 from nl2ltl_ros.lifted.catalogue import CATALOGUE, MAX_PLACES, SLOTS, instances, pattern
 from nl2ltl_ros.lifted.patterns import MAX_REFERENCES, PATTERNS, PLACEHOLDERS, lifted_domain
-from nl2ltl_ros.ltl.ast import Atom, atoms, substitute
+from nl2ltl_ros.ltl.ast import Atom, ac_key, atoms, substitute
 from nl2ltl_ros.ltl.infix import parse_infix
 from nl2ltl_ros.ltl.trace import evaluate
 
@@ -242,3 +242,19 @@ def test_the_library_carries_every_instance_up_to_five_places():
     for inst in instances():
         assert parse_infix(inst.template) in library, inst.name
     assert lifted_domain(5).formulas and all(atoms(f) == set(PLACEHOLDERS) for f in lifted_domain(5).formulas)
+
+
+def test_the_documented_table_is_the_catalogue():
+    """docs/patterns.md shows each pattern's formula; it must be the catalogue's, not a copy
+    that drifted."""
+    import re
+
+    from nl2ltl_ros.ltl.spot_bridge import parse_spot
+
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "patterns.md").read_text(encoding="utf-8")
+    by_name = {i.name: i for i in instances()}
+    shown = re.findall(r"^\| \w+ \| `([\w+]+)` \| [\d–]+ \| `([^`]+)` \|", doc, flags=re.M)
+    assert len(shown) == len(CATALOGUE) + 1
+    for name, ltl in shown:
+        # Spot's parser merges repeated & operands: equal up to &/| order and repetition
+        assert ac_key(parse_spot(ltl.replace("\\|", "|"))) == ac_key(parse_infix(by_name[name].template)), name

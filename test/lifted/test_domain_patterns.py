@@ -47,3 +47,20 @@ def test_refinements_map_the_library_reading_onto_the_domain_convention():
     both = set(refinements(parse_infix("F alpha & F bravo"), cleanup))
     assert both == {seq, parse_infix("F(bravo & F alpha)")}
     assert refinements(parse_infix("G F alpha & G F bravo"), cleanup) == []
+
+
+def test_an_equivalent_structure_written_in_another_shape_is_found():
+    """A domain may write ordered visit as (!b U a) & F b; the catalogue's
+    F(a & F b) & (!b U a) is found equivalent (lasso-word filter, then Spot)."""
+    from nl2ltl_ros.domain import domain_from_dict
+    from nl2ltl_ros.lifted.domain_patterns import refinements
+
+    dom = domain_from_dict({"name": "two", "atomic_propositions": [{"name": "pier", "phrase": "the pier"},
+                                                                    {"name": "chapel", "phrase": "the chapel"}],
+                            "structures": [{"name": "ordered", "template": "(!b U a) & F b"},
+                                           {"name": "sequence", "template": "F(a & F b)"}]})
+    allowed = allowed_lifted(dom, 2).formulas
+    reading = parse_infix("F(alpha & F bravo) & (!bravo U alpha)")
+    equal, stronger = refinements(reading, allowed, split=True)
+    assert equal == [parse_infix("(!bravo U alpha) & F bravo")]
+    assert parse_infix("F(alpha & F bravo)") not in equal + stronger  # weaker: never a refinement
