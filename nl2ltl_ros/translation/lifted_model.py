@@ -26,7 +26,7 @@ from typing import Optional, Sequence, Union
 
 from ..domain import Domain, load_domain
 from ..lifted.corpus import CATALOGUE_ROWS, synthesize_lifted
-from ..lifted.cues import disagreement
+from ..lifted.cues import disagreement, domain_words
 from ..lifted.grounding import GroundingError, LiftedCommand, ground, lift, lift_with_readings
 from ..lifted.domain_patterns import allowed_lifted, refinements
 from ..lifted.patterns import LIFTED_DOMAIN, MAX_REFERENCES, PLACEHOLDERS, lifted_domain
@@ -227,7 +227,7 @@ class LiftedTranslator:
                                      error=r.error or "no lifted formula")
         ambiguous = any(len(x) > 1 for x in readings) or bool(cmd.problems)
         cands: list[Candidate] = []
-        seen = set()
+        seen, origin = set(), {}
         lifted_cands = [c for c in r.candidates if c.formula is not None] or []
         for rank, c in enumerate(lifted_cands):
             # every reading of the best lifted formula first, then the other lifted formulas' first reading
@@ -242,6 +242,7 @@ class LiftedTranslator:
                 if g in seen:
                     continue
                 seen.add(g)
+                origin[g] = c.formula
                 cands.append(Candidate(self.domain.print(g, "raw"), to_spot_string(g), c.score, c.probability, g))
         if not cands:
             return TranslationResult(TranslationStatus.ERROR, natural, self.name, confidence=r.confidence,
@@ -253,7 +254,9 @@ class LiftedTranslator:
         f = cands[0].formula
         status = TranslationStatus.CLARIFY if ambiguous else r.status
         question = cmd.question() if ambiguous else (r.error if r.status is TranslationStatus.CLARIFY else "")
-        why = disagreement(natural, f) if self.config.meaning_check else None
+        # checked on the lifted words and formula: a place's own words ("tower 2", "the stay
+        # room") are placeholders there, never cues
+        why = disagreement(cmd.text, origin[f], domain_words(self.domain)) if self.config.meaning_check else None
         if why:
             status, question = TranslationStatus.CLARIFY, "; ".join(x for x in (question, why) if x)
         return TranslationResult(status, natural, self.name, formula=f, canonical=self.domain.print(f, "canonical"),

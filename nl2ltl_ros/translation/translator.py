@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Optional, Sequence, Union
 
 from ..domain import load_domain
-from ..lifted.cues import disagreement
+from ..lifted.cues import disagreement, domain_words
 from ..ltl.ast import ac_key
 from ..ltl.errors import LTLSyntaxError
 from ..ltl.spot_bridge import to_spot_string
@@ -260,7 +260,8 @@ class Translator:
         status = TranslationStatus.OK if confidence >= self.threshold else TranslationStatus.CLARIFY
         f = top.formula
         # a lifted model's inner answers are checked by LiftedTranslator, on the formula it grounds
-        why = disagreement(natural, f) if self.config.meaning_check and self.domain.name != "lifted" else None
+        why = (disagreement(natural, f, domain_words(self.domain))
+               if self.config.meaning_check and self.domain.name != "lifted" else None)
         if why:
             status = TranslationStatus.CLARIFY
         return TranslationResult(status, natural, self.name, formula=f, canonical=self.domain.print(f, "canonical"),

@@ -25,6 +25,16 @@ CASES = [
     ("visit alpha at most twice", "F alpha", "!F(alpha & (alpha U (!alpha & F(alpha & (alpha U (!alpha & F alpha))))))"),
     ("whenever you reach alpha , go to bravo afterwards", "F(alpha & F bravo)", "G(alpha -> F bravo)"),
     ("go to alpha and bravo", "!bravo U alpha", "F alpha & F bravo"),
+    ("make sure you end up visiting alpha at least once", "F(alpha & (alpha U (!alpha & F alpha)))", "F alpha"),
+    ("over the course of the mission , reach alpha and bravo", "G F alpha & G F bravo", "F alpha & F bravo"),
+    ("get to alpha at some point and stay forever", "G F alpha", "F G alpha"),
+    ("whenever you are at alpha , go to bravo eventually", "G(alpha -> X bravo)", "G(alpha -> F bravo)"),
+    ("every time you are at alpha , be at bravo at the next step", "G(alpha -> F bravo)", "G(alpha -> X bravo)"),
+    ("make exactly two visits to alpha", "F alpha & !F(alpha & (alpha U (!alpha & F alpha)))",
+     "F(alpha & (alpha U (!alpha & F alpha))) & !F(alpha & (alpha U (!alpha & F(alpha & (alpha U (!alpha & F alpha))))))"),
+    ("visit alpha and bravo equally often", "F alpha & F bravo",
+     "F alpha & F bravo & G((alpha & X !alpha) -> X((!alpha U bravo) | G !alpha)) & "
+     "G((bravo & X !bravo) -> X((!bravo U alpha) | G !bravo))"),
 ]
 
 
@@ -48,5 +58,8 @@ def test_golden_dev_labels_almost_never_disagree_with_their_commands(name):
         pytest.skip(f"no {path}")
     domain = load_domain(name)
     rows = [json.loads(x) for x in path.read_text(encoding="utf-8").splitlines() if x.strip()]
-    false_alarms = sum(disagreement(r["natural"], domain.parse(r["raw_ltl"])) is not None for r in rows)
+    from nl2ltl_ros.lifted.cues import domain_words
+
+    words = domain_words(domain)
+    false_alarms = sum(disagreement(r["natural"], domain.parse(r["raw_ltl"]), words) is not None for r in rows)
     assert false_alarms <= 0.01 * len(rows), false_alarms
