@@ -70,9 +70,19 @@ def table(records: list[dict]) -> tuple[list[dict], dict]:
     return rows, line("all", records)
 
 
+def halves(records: list[dict]) -> dict:
+    """Totals over the odd ids (the half whose errors were looked at while writing the meaning
+    check's rules) and the even ids (never looked at): the even half is the honest figure."""
+    odd = [r for r in records if int(r["id"].split("-")[1]) % 2 == 1]
+    even = [r for r in records if int(r["id"].split("-")[1]) % 2 == 0]
+    return {"odd ids (errors analysed)": table(odd)[1], "even ids (untouched)": table(even)[1]}
+
+
 def write(rows, total, meta, records, out: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
-    (out / "blind.json").write_text(json.dumps({"meta": meta, "total": total, "families": rows}, indent=2) + "\n")
+    split = halves(records)
+    (out / "blind.json").write_text(json.dumps({"meta": meta, "total": total, "halves": split, "families": rows},
+                                               indent=2) + "\n")
     with open(out / "blind_records.jsonl", "w", encoding="utf-8") as fh:
         for r in records:
             fh.write(json.dumps(r, ensure_ascii=False) + "\n")
@@ -83,6 +93,10 @@ def write(rows, total, meta, records, out: Path) -> None:
              "|---|---|---|---|---|---|"]
     for r in [*rows, total]:
         name = f"**{r['family']}**" if r["family"] == "all" else r["family"]
+        lines.append(f"| {name} | {r['n']} | {r['right']:.1f} | {r['clarify']:.1f} | {r['ok_wrong']:.1f} | "
+                     f"{r['semantic_top']:.1f} |")
+    lines += ["", "| half | n | right % | clarify % | ok but wrong % | top answer semantic % |", "|---|---|---|---|---|---|"]
+    for name, r in split.items():
         lines.append(f"| {name} | {r['n']} | {r['right']:.1f} | {r['clarify']:.1f} | {r['ok_wrong']:.1f} | "
                      f"{r['semantic_top']:.1f} |")
     (out / "blind.md").write_text("\n".join(lines) + "\n")
@@ -116,10 +130,12 @@ def main() -> int:
     ap.add_argument("--domain", default="harbour")
     ap.add_argument("--out", type=Path, default=OUT)
     ap.add_argument("--threads", type=int, default=None)
+    ap.add_argument("--meaning-check", action=argparse.BooleanOptionalAction, default=True,
+                    help="TranslatorConfig.meaning_check (on by default); off shows what the check catches")
     args = ap.parse_args()
     rows = [json.loads(x) for x in args.data.read_text(encoding="utf-8").splitlines() if x.strip()]
     load_before = round(os.getloadavg()[0], 2)
-    cfg = TranslatorConfig(**({"num_threads": args.threads} if args.threads else {}))
+    cfg = TranslatorConfig(meaning_check=args.meaning_check, **({"num_threads": args.threads} if args.threads else {}))
     tr = LiftedTranslator.load(args.model, cfg, args.domain)
     start = time.monotonic()
     results = []
@@ -129,7 +145,7 @@ def main() -> int:
     records = score_rows(rows, results)
     fams, total = table(records)
     meta = {"model": str(args.model), "data": str(args.data.relative_to(REPO) if args.data.is_relative_to(REPO) else args.data),
-            "domain": args.domain, "commands": len(rows), "seconds": seconds, "load_before": load_before,
+            "domain": args.domain, "meaning_check": args.meaning_check, "commands": len(rows), "seconds": seconds, "load_before": load_before,
             "load_after": round(os.getloadavg()[0], 2)}
     write(fams, total, meta, records, args.out)
     print((args.out / "blind.md").read_text())

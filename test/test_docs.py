@@ -21,7 +21,7 @@ README_MAX_LINES = 250
 
 #: Files another change will add; a link to one of them is allowed before it exists.
 #: Remove an entry once its file has landed.
-PENDING = {"docs/patterns.md"}
+PENDING: set = set()  # files a link may name before they exist (none now)
 
 _LINK = re.compile(r"!?\[(?:[^\]\[]|\[[^\]]*\])*\]\(\s*<?([^)\s>]+)>?(?:\s+\"[^\"]*\")?\s*\)")
 _FENCE = re.compile(r"^\s*(```|~~~)")
