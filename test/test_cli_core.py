@@ -57,3 +57,21 @@ def test_domains_lists_all_three():
     assert info["drone"]["formulas"] == 540
     assert len(info["drone"]["atomic_propositions"]) == 12
     assert [s["template"] for s in info["pick"]["structures"]] == ["G((scan U !a) & F a)"]
+
+
+def test_a_reader_that_leaves_early_is_no_traceback():
+    """``nl2ltl-ros domains | head -1``: a closed pipe ends the command quietly.  The pipe's read
+    end is closed before the command starts, so its first write fails (no race)."""
+    import os
+    import subprocess
+    import sys
+
+    read, write = os.pipe()
+    os.close(read)
+    try:
+        out = subprocess.run([sys.executable, "-m", "nl2ltl_ros.cli", "domains"], stdout=write,
+                             stderr=subprocess.PIPE, text=True)
+    finally:
+        os.close(write)
+    assert out.returncode == 0, out.stderr
+    assert "Traceback" not in out.stderr and "BrokenPipe" not in out.stderr

@@ -14,18 +14,25 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="machine-readable output")
 
 
+#: past this many assignments the domain's formula count is the structures' sum (repeats across
+#: structures not removed): building 136k formulas of an 8-place, 5-slot domain took 12 s
+EXACT_COUNT_LIMIT = 20_000
+
+
 def _describe(dom) -> dict:
+    per_structure = [len(s.assignments()) for s in dom.structures]
+    total = len(dom.formulas) if sum(per_structure) <= EXACT_COUNT_LIMIT else sum(per_structure)
     return {
         "name": dom.name,
         "description": dom.description,
         "raw_syntax": dom.raw_syntax.value,
-        "formulas": len(dom.formulas),
+        "formulas": total,
         "atomic_propositions": [
             {"name": a.name, "letter": a.letter, "phrase": a.phrase, "tags": list(a.tags)} for a in dom.aps
         ],
         "structures": [
-            {"name": s.name, "template": s.template_text, "formulas": len(s.assignments())}
-            for s in dom.structures
+            {"name": s.name, "template": s.template_text, "formulas": n}
+            for s, n in zip(dom.structures, per_structure)
         ],
     }
 
