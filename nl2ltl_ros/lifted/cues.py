@@ -226,6 +226,21 @@ def _fair_shape(f: Formula) -> bool:
                and isinstance(g.left.right, Unary) and g.left.right.op is Op.NEXT for g in _walk(f))
 
 
+#: avoidance that starts later: the formula needs ``G(b -> G !a)``, not ``!a U b`` or ``G !a``
+_FUTURE = re.compile(r"\b(?:from then on|from that point|from now on|ever again|never again|any ?more|no longer|"
+                     r"for the rest|thereafter)\b")
+#: said before a future cue, these make it a past avoidance ("not until after you've been to b")
+_PAST = re.compile(r"\b(?:until|till|before|only)\b")
+#: tasks the catalogue has no pattern for: an exclusive choice, a point between places
+_UNCATALOGUED = re.compile(r"\b(?:not both|but not both|only one of|halfway|midway)\b")
+
+
+def _future_avoidance(f: Formula) -> bool:
+    return any(isinstance(g, Unary) and g.op is Op.GLOBALLY and isinstance(g.operand, Binary)
+               and g.operand.op is Op.IMPLIES and getattr(g.operand.right, "op", None) is Op.GLOBALLY
+               for g in _walk(f))
+
+
 def _weak_until(f: Formula) -> bool:
     """``(x U y) | G x``: a weak until, which fairness needs (the next place may never come)."""
     return any(isinstance(g, Binary) and g.op is Op.OR and getattr(g.left, "op", None) is Op.UNTIL
@@ -239,7 +254,7 @@ _INEXPRESSIBLE = re.compile(
     r"(?:a|an|half an?|quarter of an?) (?:minute|hour|quarter hour)|o'clock|noon|midnight|tonight|tomorrow|yesterday|"
     r"sunset|sunrise|dark|daylight|rain\w*|snow\w*|storm\w*|weather|windy|battery|batteries|"
     r"north\w*|south\w*|east\w*|west\w*|closer|closest|nearest|nearer|farther|farthest|further|furthest|"
-    r"cheapest|crowded|busiest|quieter|quietest|photo\w*|picture|pictures|film|pick up|parcel|"
+    r"cheapest|crowded|busiest|quieter|quietest|photo\w*|picture|pictures|film|parcel|"
     r"package|deliver\w*|drop off|bell|ring|cargo|passengers?|tickets?|"
     r"(?:four|five|six|seven|eight|nine|ten|[4-9]|\d\d+) (?:times|visits)|more often than|twice as often|"
     r"whichever|unless|if (?:it|that|there)(?:'s| is| are)|in case|depending on|weather permitting)\b")
@@ -296,6 +311,11 @@ def disagreement(text: str, f: Formula, vocabulary: frozenset = frozenset()) -> 
         return f"the command allows a delay ({_DELAY.search(r).group(0)!r}); the answer demands the next step"
     if _FAIR.search(r) and not (_fair_shape(f) and _weak_until(f)):
         return f"the command asks for fairness ({_FAIR.search(r).group(0)!r}); the answer has no fair rule on returning"
+    if (_FUTURE.search(r) and _NEGATION.search(t) and not _PAST.search(r) and not _future_avoidance(f)
+            and (avoids(f) or ordered(f))):
+        return f"the command avoids a place from some point on ({_FUTURE.search(r).group(0)!r}); the answer does not"
+    if (m := _UNCATALOGUED.search(r)) is not None:
+        return f"the command says {m.group(0)!r}, which none of the task patterns says"
     for m in _INEXPRESSIBLE.finditer(r):
         if not set(m.group(0).split()) & vocabulary:
             return f"the command says {m.group(0)!r}, which no formula over places can express"

@@ -35,6 +35,17 @@ def loopback_env(env: Optional[dict] = None) -> dict:
     return env
 
 
+def describe_dds(env: Optional[dict] = None) -> str:
+    """One line saying which DDS domain and discovery range this process uses, and why: a
+    loopback-only bringup is invisible to an RViz on another machine, and should say so."""
+    env = os.environ if env is None else env
+    domain = env.get("ROS_DOMAIN_ID") or "0 (ROS's default)"
+    reach = env.get("ROS_AUTOMATIC_DISCOVERY_RANGE", "SUBNET (ROS's default)")
+    where = ("this machine only; export ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET to be seen from others"
+             if reach == "LOCALHOST" else "other machines on the network can see these nodes")
+    return f"DDS: ROS_DOMAIN_ID={domain}, ROS_AUTOMATIC_DISCOVERY_RANGE={reach}: {where}"
+
+
 def params_args(params_file: Optional[str], ros_args: Sequence[str] = ()) -> list[str]:
     """A node's ``--ros-args``: the params file, then ``ros_args`` (later ones win, as on a command line)."""
     args = ["--ros-args", "--params-file", str(params_file)] if params_file else []

@@ -12,7 +12,7 @@ import threading
 from typing import Optional, Sequence
 
 from . import messages as m
-from .bringup import loopback_env, node_command
+from .bringup import describe_dds, loopback_env, node_command
 
 
 def _normalize_ns(ns: Optional[str]) -> Optional[str]:
@@ -26,6 +26,7 @@ def bringup(*, processes: bool, translator_params: Optional[str], planner_params
             sim: bool = False, rerun: str = "off") -> int:
     """``sim``: also sim_node and monitor_node; ``rerun``: the nodes' live stream (flight/config.py)."""
     loopback_env()
+    print(describe_dds(), file=sys.stderr, flush=True)
     ns = _normalize_ns(namespace)
     if processes:
         return _bringup_processes(translator_params, planner_params, model_dir, ns, ros_args, sim, rerun)
@@ -107,6 +108,7 @@ def send(text: str, *, ident: Optional[str], timeout: float, plan: bool, namespa
     from .client import CommandClient
 
     loopback_env()
+    print(describe_dds(), file=sys.stderr, flush=True)
     ctx = rclpy.Context()
     rclpy.init(args=["nl2ltl-send", "--ros-args", *ros_args] if ros_args else None, context=ctx)
     client = CommandClient(node_name="nl2ltl_send", context=ctx, namespace=_normalize_ns(namespace))

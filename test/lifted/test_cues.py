@@ -32,6 +32,9 @@ CASES = [
     ("every time you are at alpha , be at bravo at the next step", "G(alpha -> F bravo)", "G(alpha -> X bravo)"),
     ("make exactly two visits to alpha", "F alpha & !F(alpha & (alpha U (!alpha & F alpha)))",
      "F(alpha & (alpha U (!alpha & F alpha))) & !F(alpha & (alpha U (!alpha & F(alpha & (alpha U (!alpha & F alpha))))))"),
+    ("once you have been to bravo , never go to alpha again from then on", "G !alpha", "G(bravo -> G !alpha)"),
+    ("visit alpha or bravo , but not both", "F alpha & F bravo", None),
+    ("take a photo of alpha", "F alpha", None),
     ("visit alpha and bravo equally often", "F alpha & F bravo",
      "F alpha & F bravo & G((alpha & X !alpha) -> X((!alpha U bravo) | G !alpha)) & "
      "G((bravo & X !bravo) -> X((!bravo U alpha) | G !bravo))"),
@@ -41,7 +44,8 @@ CASES = [
 @pytest.mark.parametrize("command,wrong,right", CASES)
 def test_a_contradicting_answer_is_caught_and_the_meant_one_passes(command, wrong, right):
     assert disagreement(command, parse_infix(wrong)) is not None
-    assert disagreement(command, parse_infix(right)) is None
+    if right is not None:  # None: nothing the catalogue or LTL over places says is right
+        assert disagreement(command, parse_infix(right)) is None
 
 
 def test_negation_scope_never_stop_and_dont_forget_are_not_avoidance():

@@ -95,3 +95,11 @@ def test_cli_does_not_import_rclpy():
                 [node.module or ""] if isinstance(node, ast.ImportFrom) and not node.level else [])
             offenders += [f"{path.name}: {n}" for n in names if n.split(".")[0] in ros_roots]
     assert offenders == []
+
+
+def test_the_dds_domain_and_discovery_range_are_said():
+    from nl2ltl_ros.ros.bringup import describe_dds
+
+    line = describe_dds({"ROS_DOMAIN_ID": "42", "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"})
+    assert "ROS_DOMAIN_ID=42" in line and "this machine only" in line and "SUBNET" in line
+    assert "ROS's default" in describe_dds({}) and "other machines" in describe_dds({})
