@@ -100,3 +100,23 @@ def test_every_layer_keeps_to_its_imports():
 @pytest.mark.parametrize("layer", sorted(LAYERS | set(PURE)))
 def test_every_layer_exists(layer):
     assert (PKG / layer / "__init__.py").is_file()
+
+
+def private_imports(root: Path) -> list[str]:
+    """``from x import _name`` anywhere under ``root``: a private name used outside its module."""
+    out = []
+    for f in sorted(root.rglob("*.py")):
+        for node in ast.walk(ast.parse(f.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom):
+                out += [f"{f.relative_to(root)}: {'.' * node.level}{node.module or ''}.{a.name}" for a in node.names
+                        if a.name.startswith("_") and not a.name.startswith("__")]
+    return out
+
+
+def test_the_private_import_scanner_sees_relative_imports(tmp_path):
+    (tmp_path / "a.py").write_text("from .b import _hidden, shown\nfrom x import __version__\n")
+    assert private_imports(tmp_path) == ["a.py: .b._hidden"]
+
+
+def test_no_private_name_is_imported_from_another_module():
+    assert private_imports(PKG) == []

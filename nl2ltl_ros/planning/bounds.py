@@ -34,14 +34,14 @@ import numpy as np
 
 from ..ltl.ast import Atom, Binary, Formula, Unary
 from ..ltl.grammar import Op
-from .legs import _lasso_cost, _legs_cost, _motion_time, _sweep_cost
+from .legs import lasso_cost, legs_cost, motion_time, sweep_cost
 from .precheck import conjuncts, is_propositional
 from .robust import OUT_SUFFIX
 from .windows import window_bound
 from .world import World
 
 
-def _box(target: Formula, world: World) -> Optional[tuple[np.ndarray, np.ndarray]]:
+def region_box(target: Formula, world: World) -> Optional[tuple[np.ndarray, np.ndarray]]:
     """Intersection of the positive atom boxes among ``target``'s conjuncts (None: no constraint)."""
     lo, hi, found = world.lower.copy(), world.upper.copy(), False
     for c in conjuncts(target):
@@ -81,7 +81,7 @@ def _responses(formula: Formula) -> dict:
     return out
 
 
-def _targets(formula: Formula) -> tuple[list[list[Formula]], list[Formula]]:
+def visit_targets(formula: Formula) -> tuple[list[list[Formula]], list[Formula]]:
     """Ordered visit sequences (top-level ``F`` chains, ``U`` right sides, ``G F`` operands,
     extended by the responses ``G (p -> F q)`` their visits trigger) and the propositional
     targets a lasso's loop must visit again and again (``G F`` operands, response cycles)."""
@@ -121,38 +121,38 @@ def effort_lower_bound(formula: Formula, world: World, start: np.ndarray, horizo
     """Lower bound on ``dt·Σ||u||_1`` for plans from rest at ``start (3,)``.
 
     Every visit happens at a knot ``k ≤ T−1``, so within ``(T−1)·dt``; the legs' durations sum to
-    ``τ = (T−1)·dt − dt`` (hover) or ``− dt/2`` (free loop) at most (:func:`_motion_time`: the
+    ``τ = (T−1)·dt − dt`` (hover) or ``− dt/2`` (free loop) at most (:func:`motion_time`: the
     steps at rest at the start and the end move less).  ``hover`` plans end at
     rest: each monotone leg of ``D_j`` in ``t_j`` costs ``≥ 2·D_j/t_j``, giving ``2·C/τ``.  A free
     loop may end moving, so its last leg costs only ``≥ D/t``: ``C/τ``.  ``C`` (per axis, summed) is
-    the largest of the ordered-chain costs (:func:`_legs_cost`) and the any-order sweep over all
-    targets (:func:`_sweep_cost`), or over one shared order (:func:`_interleaved_bound`); for each
+    the largest of the ordered-chain costs (:func:`legs_cost`) and the any-order sweep over all
+    targets (:func:`sweep_cost`), or over one shared order (:func:`_interleaved_bound`); for each
     chain and order also the bound with leg durations shared by all axes (:func:`_coupled_bound`,
     which gives a free loop's last leg half weight rather than all legs).  The loop
     of a lasso is periodic and must touch every ``G F`` target each period: per axis two legs
-    across their span ``R``, plus the way there from the start (:func:`_lasso_cost`).
+    across their span ``R``, plus the way there from the start (:func:`lasso_cost`).
     """
     if horizon < 2:
         return 0.0
-    tau = _motion_time(horizon, dt, hover)
+    tau = motion_time(horizon, dt, hover)
     factor = 2.0 if hover else 1.0
-    chains, cycle = _targets(formula)
+    chains, cycle = visit_targets(formula)
     best = 0.0
     boxes_all = []
     for seq in chains:
-        boxes = [b for b in (_box(t, world) for t in seq) if b is not None]
+        boxes = [b for b in (region_box(t, world) for t in seq) if b is not None]
         boxes_all += boxes
         if boxes:
             ivs = tuple(tuple((float(b[0][i]), float(b[1][i])) for b in boxes) for i in range(3))
-            cost = sum(_legs_cost(float(start[i]), list(ivs[i])) for i in range(3))
+            cost = sum(legs_cost(float(start[i]), list(ivs[i])) for i in range(3))
             best = max(best, _order_bound(tuple(float(v) for v in start[:3]), ivs, tau, hover, factor * cost / tau))
     if len(boxes_all) > 1:
-        cost = sum(_sweep_cost(float(start[i]), [(b[0][i], b[1][i]) for b in boxes_all]) for i in range(3))
+        cost = sum(sweep_cost(float(start[i]), [(b[0][i], b[1][i]) for b in boxes_all]) for i in range(3))
         best = max(best, factor * cost / tau)
         best = max(best, _interleaved_bound(chains, world, start, tau, hover, _firsts(formula)))
-    loop_boxes = [b for b in (_box(t, world) for t in cycle) if b is not None]
+    loop_boxes = [b for b in (region_box(t, world) for t in cycle) if b is not None]
     if len(loop_boxes) > 1:
-        best = max(best, sum(_lasso_cost(float(start[i]), [(b[0][i], b[1][i]) for b in loop_boxes])
+        best = max(best, sum(lasso_cost(float(start[i]), [(b[0][i], b[1][i]) for b in loop_boxes])
                              for i in range(3)) / (horizon * dt))
     return best
 
@@ -187,7 +187,7 @@ def _interleaved_bound(chains: list, world: World, start: np.ndarray, tau: float
     flat = [t for c in seqs for t in c]
     if len(flat) < 2 or len(flat) > MAX_INTERLEAVED or len(set(flat)) < len(flat):
         return 0.0
-    boxes = [_box(t, world) for t in flat]
+    boxes = [region_box(t, world) for t in flat]
     if any(b is None for b in boxes):
         return 0.0
     ivs = tuple(tuple((float(b[0][i]), float(b[1][i])) for b in boxes) for i in range(3))
@@ -212,7 +212,7 @@ def _best_order(start: tuple, ivs: tuple, chain_of: tuple, before: tuple, tau: f
         if any([k for k in order if chain_of[k] == j] != sorted(k for k in order if chain_of[k] == j)
                for j in set(chain_of)):  # keep each chain's own order
             continue
-        cost = sum(_legs_cost(start[i], [ivs[i][k] for k in order]) for i in range(3))
+        cost = sum(legs_cost(start[i], [ivs[i][k] for k in order]) for i in range(3))
         cheap.append((factor * cost / tau, order))
     best = np.inf
     for bound, order in sorted(cheap):

@@ -1,7 +1,7 @@
 """Per-axis costs of the effort lower bound (:mod:`.bounds`): one coordinate, one dimension.
 
 Each function gives ``C`` such that a 1D path with the stated visits costs ``∫|u| ≥ factor·C / τ``
-(``τ`` from :func:`_motion_time`); :mod:`.bounds` sums them over the three axes and picks the
+(``τ`` from :func:`motion_time`); :mod:`.bounds` sums them over the three axes and picks the
 targets from the formula.
 """
 
@@ -12,7 +12,7 @@ from functools import lru_cache
 import numpy as np
 
 
-def _legs_cost(p0: float, intervals: list[tuple[float, float]]) -> float:
+def legs_cost(p0: float, intervals: list[tuple[float, float]]) -> float:
     """``min (Σ_j √D_j)²`` over 1D paths from ``p0`` through the intervals in order,
     ``D_j`` the lengths of its monotone legs (between direction reversals).
 
@@ -46,7 +46,7 @@ def _legs_cost_cached(p0: float, intervals: tuple) -> float:
     return float(min((g + np.sqrt(abs(x - s))) ** 2 for (s, x, _), g in states.items()))
 
 
-def _sweep_cost(p0: float, intervals: list[tuple[float, float]]) -> float:
+def sweep_cost(p0: float, intervals: list[tuple[float, float]]) -> float:
     """``min (Σ_j √D_j)²`` over 1D paths from ``p0`` that touch every interval, in any order.
 
     A path touches ``[lo_j, hi_j]`` iff its range ``[m, M]`` has ``m ≤ hi_j`` and ``M ≥ lo_j``,
@@ -58,7 +58,7 @@ def _sweep_cost(p0: float, intervals: list[tuple[float, float]]) -> float:
     return float(min((np.sqrt(p0 - m) + np.sqrt(span)) ** 2, (np.sqrt(big - p0) + np.sqrt(span)) ** 2))
 
 
-def _motion_time(horizon: int, dt: float, hover: bool) -> float:
+def motion_time(horizon: int, dt: float, hover: bool) -> float:
     """The time budget ``τ`` of the leg bounds: ``(T−1)·dt`` less what the discrete steps lose.
 
     Visits happen at knots ``0..T−1``; the velocity is continuous and piecewise linear (zero-order
@@ -73,7 +73,7 @@ def _motion_time(horizon: int, dt: float, hover: bool) -> float:
     return tau - less if tau - less > 0 else tau
 
 
-def _lasso_cost(p0: float, intervals: list[tuple[float, float]]) -> float:
+def lasso_cost(p0: float, intervals: list[tuple[float, float]]) -> float:
     """``C`` with ``∫|u| ≥ C / (T·dt)`` on one axis for a lasso from rest at ``p0`` whose loop
     touches every interval each period.
 

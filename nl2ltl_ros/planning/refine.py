@@ -60,7 +60,7 @@ import numpy as np
 
 from ..ltl.ast import Formula, Unary, subformulas
 from ..ltl.grammar import Op
-from .bounds import _box, _targets
+from .bounds import region_box, visit_targets
 from .cells import cells_holding
 from .config import PlannerConfig
 from .precheck import conjuncts
@@ -124,7 +124,7 @@ def coarse_configs(cfg: PlannerConfig, formula: Formula, world: World) -> list:
 def _longest_chain(formula: Formula) -> int:
     """The most visits some conjunct orders (``F (a & F (b & …))``, responses): a plan of ``n``
     steps has ``n − 1`` knots after the start, too few to accelerate between that many visits."""
-    return max((len(c) for c in _targets(formula)[0]), default=0)
+    return max((len(c) for c in visit_targets(formula)[0]), default=0)
 
 
 def _avoids_always(formula: Formula) -> bool:
@@ -136,8 +136,8 @@ def _avoids_always(formula: Formula) -> bool:
 
 def _may_hover(formula: Formula, world: World) -> bool:
     """False when no plan can end hovering: the boxes of the targets its loop must visit again and
-    again (``G F`` operands, response cycles; :func:`~.bounds._targets`) have no common point."""
-    boxes = [_box(t, world) for t in _targets(formula)[1]]
+    again (``G F`` operands, response cycles; :func:`~.bounds.visit_targets`) have no common point."""
+    boxes = [region_box(t, world) for t in visit_targets(formula)[1]]
     if len(boxes) < 2 or any(b is None for b in boxes):
         return True
     return bool(np.all(np.max([b[0] for b in boxes], axis=0) <= np.min([b[1] for b in boxes], axis=0)))

@@ -13,7 +13,7 @@ gap is 0 but the three legs must climb 4 m.  Here every *window* of consecutive 
   ``∫|u_i| ≥ 2 Σ peaks`` (a free loop may end moving: its last peak counts once);
 * so for the true leg durations ``t``, ``J ≥ F(t) = Σ_i max_W Σ_{w∈W} weight·d_w / (A_w·t)``,
   the max over alternating window sequences ``W`` (all enumerated once per axis), with
-  ``Σ_j t_j ≤ τ`` (the discrete budget of :func:`~.legs._motion_time`: a window that starts
+  ``Σ_j t_j ≤ τ`` (the discrete budget of :func:`~.legs.motion_time`: a window that starts
   at the start or ends at a hover plan's last visit is charged the shorter durations there,
   and the displacement bound holds for those).
 

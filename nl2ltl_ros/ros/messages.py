@@ -17,8 +17,8 @@ from functools import lru_cache
 from typing import Any, Iterable, Optional
 
 from ..resources import schema_dir
-from .wire import (_SURROGATE, ERROR_TEXT_CHARS, MAX_ID_CHARS, MAX_JSON_DEPTH, PayloadError,  # noqa: F401
-                   _id_from_text, clean, decode_string_cdr, encode_string_cdr, load_json, new_id, readable_id,
+from .wire import (SURROGATE, ERROR_TEXT_CHARS, MAX_ID_CHARS, MAX_JSON_DEPTH, PayloadError,  # noqa: F401
+                   id_from_text, clean, decode_string_cdr, encode_string_cdr, load_json, new_id, readable_id,
                    safe_log, strip_bom)
 
 __all__ = ["PayloadError", "clean", "decode_string_cdr", "encode_string_cdr", "load_json", "new_id",
@@ -81,14 +81,14 @@ def parse_command(data: str, *, max_chars: int = 2000) -> Command:
     stripped = strip_bom(data)
     if len(stripped) > 6 * max_chars + 1000:  # refused before parsing: JSON escapes take <= 6 chars each
         raise PayloadError(f"command message too long: {len(stripped)} characters (limit {max_chars})",
-                           _id_from_text(stripped), stripped)
+                           id_from_text(stripped), stripped)
     if stripped.startswith("{"):
         payload = load_json(stripped, "command")
         validate(payload, "command")
         ident, text = payload["id"], payload["command"].strip()
         start = _start(payload, ident, payload["command"])
     else:
-        if _SURROGATE.search(stripped):
+        if SURROGATE.search(stripped):
             raise PayloadError("command holds a lone UTF-16 surrogate (half a character): not valid Unicode",
                                text=stripped)
         ident, text, start = new_id(), stripped, None
@@ -194,13 +194,13 @@ def parse_ltl(data: str, *, max_chars: int = 5000) -> LtlRequest:
     if not stripped.startswith("{"):
         if len(stripped) > max_chars:
             raise PayloadError(f"formula too long: {len(stripped)} characters (limit {max_chars})")
-        if _SURROGATE.search(stripped):
+        if SURROGATE.search(stripped):
             raise PayloadError("formula holds a lone UTF-16 surrogate (half a character)", text=stripped)
         return LtlRequest(new_id("ltl"), stripped)
     envelope = ENVELOPE_FACTOR * max_chars + ENVELOPE_EXTRA
     if len(stripped) > envelope:  # refused before parsing
         raise PayloadError(f"formula message too long: {len(stripped)} characters (limit {envelope} for the "
-                           f"translation, {max_chars} for its formula)", _id_from_text(stripped))
+                           f"translation, {max_chars} for its formula)", id_from_text(stripped))
     payload = load_json(stripped, "translation")
     validate(payload, "translation")
     if len(payload["ltl"]) > max_chars:

@@ -19,7 +19,7 @@ from typing import Any, Optional
 ERROR_TEXT_CHARS = 1000  # how much of a bad command an error answer echoes
 MAX_ID_CHARS = 128  # as in the schemas
 MAX_JSON_DEPTH = 16  # our payloads nest 3 levels; deeper JSON is refused before parsing
-_SURROGATE = re.compile("[\ud800-\udfff]")
+SURROGATE = re.compile("[\ud800-\udfff]")
 _ID_KEY = re.compile(r'"id"\s*:\s*("(?:[^"\\]|\\.){1,%d}")' % (6 * MAX_ID_CHARS))
 
 
@@ -40,12 +40,12 @@ def new_id(prefix: str = "cmd") -> str:
 
 def readable_id(ident: Any) -> bool:
     """An id that can be echoed back: a string of 1..128 characters that encodes as UTF-8."""
-    return isinstance(ident, str) and 0 < len(ident) <= MAX_ID_CHARS and not _SURROGATE.search(ident)
+    return isinstance(ident, str) and 0 < len(ident) <= MAX_ID_CHARS and not SURROGATE.search(ident)
 
 
 def clean(text: str) -> str:
     """``text`` with lone UTF-16 surrogates (half an emoji) replaced by U+FFFD, so it encodes."""
-    return _SURROGATE.sub("\ufffd", text)
+    return SURROGATE.sub("\ufffd", text)
 
 
 def safe_log(text: Any, limit: int = 300) -> str:
@@ -96,7 +96,7 @@ def _top_level_positions(text: str) -> set:
     return {i for i, c, depth in _structure(text) if c == '"' and depth == 1}
 
 
-def _id_from_text(text: str) -> Optional[str]:
+def id_from_text(text: str) -> Optional[str]:
     """The top-level ``"id"`` of a JSON object that cannot be parsed whole (any key position)."""
     found = list(_ID_KEY.finditer(text, 0, 64 * 1024))
     if not found:
@@ -117,14 +117,14 @@ def load_json(text: str, what: str) -> Any:
     """Parse a JSON payload; PayloadError (with the id when it can be read) for anything that is
     not strict, shallow JSON: NaN/Infinity, nesting deeper than MAX_JSON_DEPTH, huge integers."""
     if _json_depth_exceeds(text, MAX_JSON_DEPTH):
-        raise PayloadError(f"{what} nested deeper than {MAX_JSON_DEPTH} levels", _id_from_text(text), text)
+        raise PayloadError(f"{what} nested deeper than {MAX_JSON_DEPTH} levels", id_from_text(text), text)
     try:
         payload = json.loads(text, parse_constant=_no_constants)
     except json.JSONDecodeError as e:
-        raise PayloadError(f"malformed JSON {what}: {e.msg} at position {e.pos}", _id_from_text(text),
+        raise PayloadError(f"malformed JSON {what}: {e.msg} at position {e.pos}", id_from_text(text),
                            text) from None
     except (ValueError, RecursionError) as e:  # NaN, a 5,000-digit integer
-        raise PayloadError(f"malformed JSON {what}: {str(e).splitlines()[0][:200]}", _id_from_text(text),
+        raise PayloadError(f"malformed JSON {what}: {str(e).splitlines()[0][:200]}", id_from_text(text),
                            text) from None
     bad = _surrogate_path(payload)
     if bad is not None:
@@ -136,10 +136,10 @@ def load_json(text: str, what: str) -> Any:
 
 def _surrogate_path(obj: Any, path: str = "") -> Optional[str]:
     if isinstance(obj, str):
-        return (path or "<root>") if _SURROGATE.search(obj) else None
+        return (path or "<root>") if SURROGATE.search(obj) else None
     items = obj.items() if isinstance(obj, dict) else enumerate(obj) if isinstance(obj, list) else ()
     for k, v in items:
-        if isinstance(k, str) and _SURROGATE.search(k):
+        if isinstance(k, str) and SURROGATE.search(k):
             return f"{path}/<key>"
         found = _surrogate_path(v, f"{path}/{k}" if path else str(k))
         if found:

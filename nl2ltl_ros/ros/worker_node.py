@@ -46,7 +46,7 @@ def _request_id(text: str) -> str:
         ident = None
     if not m.readable_id(ident):
         try:
-            ident = m._id_from_text(text)
+            ident = m.id_from_text(text)
         except Exception:  # noqa: BLE001
             ident = None
     return ident if m.readable_id(ident) else m.new_id()

@@ -30,7 +30,7 @@ import numpy as np
 import rerun as rr
 
 from ..flight.config import rerun_problem
-from .rerun_viz import APP_ID, _quat_xyzw, blueprint, log_world
+from .rerun_viz import APP_ID, quat_xyzw, blueprint, log_world
 
 TIMELINE = "ros_time"
 FLUSH_TIMEOUT_S = 3.0  # on close: how long to wait for a viewer to take what is buffered
@@ -141,7 +141,7 @@ class LiveStream:
         x = np.asarray(state, float).reshape(-1)
         self._at(stamp)
         self.rec.log("world/drone", rr.Transform3D(translation=x[:3],
-                                                   quaternion=rr.Quaternion(xyzw=_quat_xyzw(*x[3:6]))))
+                                                   quaternion=rr.Quaternion(xyzw=quat_xyzw(*x[3:6]))))
 
     def log_monitor(self, payload: dict) -> None:
         self._at(payload["time"])

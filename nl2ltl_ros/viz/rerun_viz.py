@@ -48,7 +48,7 @@ def blueprint(monitor: bool = False) -> rrb.Blueprint:
     )
 
 
-def _quat_xyzw(roll: float, pitch: float, yaw: float) -> list[float]:
+def quat_xyzw(roll: float, pitch: float, yaw: float) -> list[float]:
     cr, sr = math.cos(roll / 2), math.sin(roll / 2)
     cp, sp = math.cos(pitch / 2), math.sin(pitch / 2)
     cy, sy = math.cos(yaw / 2), math.sin(yaw / 2)
@@ -138,7 +138,7 @@ class PlanRecording:
             for t, s in zip(times, states):
                 rec.set_time("time", duration=self.t + float(t))
                 rec.log("world/drone", rr.Transform3D(translation=s[:3],
-                                                      quaternion=rr.Quaternion(xyzw=_quat_xyzw(*s[3:6]))))
+                                                      quaternion=rr.Quaternion(xyzw=quat_xyzw(*s[3:6]))))
             self.t += float(times[-1]) if len(times) else 0.0
         else:
             rec.log("world/plan", rr.Clear(recursive=False))

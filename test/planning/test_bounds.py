@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from nl2ltl_ros.ltl.infix import parse_infix
-from nl2ltl_ros.planning.bounds import _legs_cost, _sweep_cost, effort_lower_bound
+from nl2ltl_ros.planning.bounds import legs_cost, sweep_cost, effort_lower_bound
 from nl2ltl_ros.planning.dynamics import start_state
 from nl2ltl_ros.planning.encoding import build
 from nl2ltl_ros.planning.solve import Outcome, solve
@@ -38,7 +38,7 @@ def brute_legs(p0, intervals, n=41):
     (1.0, [(3, 9), (2, 5)]),
 ])
 def test_leg_cost_is_the_minimum_over_paths(p0, ivs):
-    assert _legs_cost(p0, ivs) <= brute_legs(p0, ivs, n=21 if len(ivs) < 3 else 9) + 1e-9
+    assert legs_cost(p0, ivs) <= brute_legs(p0, ivs, n=21 if len(ivs) < 3 else 9) + 1e-9
 
 
 @pytest.mark.parametrize("text", ["F b", "F ( c & F a )", "! c U b", "F ( c & ! w ) & F a"])
@@ -58,8 +58,8 @@ def test_bound_below_the_true_optimum(text):
 ])
 def test_sweep_cost_is_the_minimum_over_visiting_orders(p0, ivs):
     best = min(brute_legs(p0, list(order), n=9) for order in itertools.permutations(ivs))
-    assert _sweep_cost(p0, ivs) <= best + 1e-9
-    assert _sweep_cost(p0, ivs) >= best - 0.5  # and close to it (grid brute force is coarse)
+    assert sweep_cost(p0, ivs) <= best + 1e-9
+    assert sweep_cost(p0, ivs) >= best - 0.5  # and close to it (grid brute force is coarse)
 
 
 @pytest.mark.parametrize("text, hover", [
@@ -98,7 +98,7 @@ def test_one_visiting_order_for_all_axes_is_a_tighter_bound_still_below_the_opti
     assert out.outcome is Outcome.OPTIMAL, out.message
     lb = effort_lower_bound(f, w, w.start, cfg.horizon, cfg.dt, hover=True)
     names = [n for n in "abc" if n in text]
-    sweep = sum(_sweep_cost(0.5, [(regions[n].box[0][i], regions[n].box[1][i]) for n in names]) for i in range(3))
+    sweep = sum(sweep_cost(0.5, [(regions[n].box[0][i], regions[n].box[1][i]) for n in names]) for i in range(3))
     assert 2 * sweep / ((cfg.horizon - 1) * cfg.dt) < lb <= out.objective + 1e-6
 
 
