@@ -53,8 +53,13 @@ def _rgba(color, alpha: float):
 
 
 def world_markers(world, frame_id: str = "map", stamp: Time = None) -> MarkerArray:
-    """A translucent CUBE and a text label per AP region, dark cubes for obstacles."""
+    """A translucent CUBE and a text label per AP region, dark cubes for obstacles, after a
+    DELETEALL, so a viewer that kept an older world's markers shows only these."""
     out = MarkerArray()
+    clear = Marker(action=Marker.DELETEALL)
+    clear.header.frame_id = frame_id
+    clear.header.stamp = stamp or Time()
+    out.markers.append(clear)
     items = [("regions", r, 0.25) for r in world.regions.values()]
     items += [("obstacles", o, 0.8) for o in world.obstacles]
     for i, (ns, region, alpha) in enumerate(items):

@@ -71,6 +71,11 @@ class PlannerNodeConfig:
         0.0, 3600.0))
     rerun: str = field(default="off", metadata=meta(
         "Live rerun stream: off, spawn, connect:URL (rr.connect_grpc) or save:FILE", read_only=True))
+    # RViz subscribes volatile by default, and a latched sample reaches only transient-local
+    # subscribers: republishing lets a viewer that starts later see the world too
+    regions_period: float = field(default=2.0, metadata=meta(
+        "Republish the regions markers every this many seconds, for volatile subscribers such as RViz's "
+        "default (0: once, latched only)", 0.0, 3600.0, read_only=True))
 
     def __post_init__(self) -> None:
         if self.queue_size < 1 or self.max_formula_chars < 1 or not self.frame_id:
@@ -130,10 +135,16 @@ class PlannerNode(QueuedWorkerNode):
             from ..viz import open_live
 
             self.live = open_live(self.settings.rerun, world=self.world)
-        self.publish(self._regions_pub, world_markers(self.world, self.settings.frame_id,
-                                                      self.get_clock().now().to_msg()))
+        self._publish_regions()
+        if self.settings.regions_period > 0:
+            self._regions_timer = self.create_timer(self.settings.regions_period, self._publish_regions,
+                                                    callback_group=self.io_group)
         self.get_logger().info(f"planning in world {self.world.name} ({len(self.world.regions)} regions); "
                                "listening on 'ltl'")
+
+    def _publish_regions(self) -> None:
+        self.publish(self._regions_pub, world_markers(self.world, self.settings.frame_id,
+                                                      self.get_clock().now().to_msg()))
 
     # --- io group ---------------------------------------------------------------------------------
     def on_text(self, text: str) -> None:

@@ -93,9 +93,26 @@ def test_regions_are_latched_markers(session_factory):
     sub = s.client.create_subscription(MarkerArray, "regions", got.append, result_reader_qos(depth=1))
     assert wait_until(lambda: got), "no latched regions"
     s.client.destroy_subscription(sub)
-    cubes = [mk for mk in got[0].markers if mk.type == Marker.CUBE]
+    assert got[0].markers[0].action == Marker.DELETEALL  # a viewer drops an older world's markers first
+    cubes = [mk for mk in got[0].markers if mk.type == Marker.CUBE and mk.action == Marker.ADD]
     labels = {mk.text for mk in got[0].markers if mk.type == Marker.TEXT_VIEW_FACING}
-    assert len(cubes) == len(s.planner_node.world.regions) and "red_room" in labels
+    assert len(cubes) == len(s.planner_node.world.regions) + len(s.planner_node.world.obstacles)
+    assert "red_room" in labels
+
+
+def test_regions_reach_a_volatile_subscriber_that_comes_later(session_factory):
+    """RViz's default subscription is volatile: it never gets the latched sample, so the planner
+    republishes the markers every regions_period seconds."""
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from visualization_msgs.msg import MarkerArray
+
+    s = session_factory()
+    got = []
+    volatile = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+    sub = s.client.create_subscription(MarkerArray, "regions", got.append, volatile)
+    assert wait_until(lambda: got), "a volatile subscriber never got the regions"
+    s.client.destroy_subscription(sub)
+    assert any(mk.text == "red_room" for mk in got[0].markers)
 
 
 def test_node_stays_responsive_while_planning(session_factory):
