@@ -53,17 +53,9 @@ STREAM_ROWS = 512
 
 def _rows(path: Path) -> Iterator[str]:
     """The ``natural`` field of each row of a JSON Lines file, read lazily (ValueError naming the line)."""
-    with open(path, encoding="utf-8") as fh:
-        for n, line in enumerate(fh, 1):
-            if not line.strip():
-                continue
-            try:
-                row = json.loads(line)
-            except json.JSONDecodeError as e:
-                raise ValueError(f"{path}:{n}: not JSON: {e}") from None
-            if not isinstance(row, dict):
-                raise ValueError(f"{path}:{n}: each line must be a JSON object")
-            yield str(row.get("natural", ""))
+    from ..translation.data import iter_jsonl
+
+    return (str(row.get("natural", "")) for row in iter_jsonl(path))
 
 
 def _chunks(items: Iterable[str], size: int) -> Iterator[list[str]]:

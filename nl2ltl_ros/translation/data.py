@@ -13,6 +13,7 @@ import json
 import re
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Iterator
 
 from ..domain import Domain
 from ..ltl.ast import Formula
@@ -27,8 +28,8 @@ class Example:
     line: int
 
 
-def read_jsonl(path: Path) -> list[dict]:
-    rows = []
+def iter_jsonl(path: Path) -> Iterator[dict]:
+    """The rows of a JSON Lines file, read lazily (ValueError naming the line)."""
     with open(path, encoding="utf-8") as fh:
         for n, line in enumerate(fh, 1):
             if not line.strip():
@@ -39,8 +40,11 @@ def read_jsonl(path: Path) -> list[dict]:
                 raise ValueError(f"{path}:{n}: not JSON: {e}") from e
             if not isinstance(row, dict):
                 raise ValueError(f"{path}:{n}: each line must be a JSON object")
-            rows.append(row)
-    return rows
+            yield row
+
+
+def read_jsonl(path: Path) -> list[dict]:
+    return list(iter_jsonl(path))
 
 
 def gold_formula(domain: Domain, row: dict) -> Formula:
